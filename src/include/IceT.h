@@ -426,6 +426,9 @@ ICET_EXPORT void icetImageCopyDepthf(const IceTImage image,
                                      IceTFloat *depth_buffer,
                                      IceTEnum depth_format);
 
+/* ICET_COMPOSITE_MODE_Z_BUFFER (default) or ICET_COMPOSITE_MODE_BLEND. */
+ICET_EXPORT void icetCompositeMode(IceTEnum mode);
+
 /* Diagnostics and errors. */
 ICET_EXPORT void icetDiagnostics(IceTBitField mask);
 /* Returns the stored error (or warning) code and clears it. */
