@@ -1,4 +1,8 @@
 # layered IceT - IceT-compatible sort-last compositing with layered images.
+#
+# Options and install layout follow IceT 2.2 (doc/build.md lists them), so
+# parent projects that set ICET_INSTALL_* or read IceTConfig.cmake work
+# unchanged.  Deliberate difference: BUILD_SHARED_LIBS defaults to ON.
 cmake_minimum_required(VERSION 3.20)
 project(ICET VERSION 2.2.0 LANGUAGES C)
 
@@ -11,17 +15,43 @@ set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+# A parent project or a local file may preset options before the cache.
+foreach(dir ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  if(EXISTS ${dir}/LocalUserOptions.cmake)
+    include(${dir}/LocalUserOptions.cmake)
+  endif()
+endforeach()
+
+# ---- Options -------------------------------------------------------------
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(ICET_USE_MPI "Build the MPI communication layer (IceTMPI)" ON)
-option(ICET_BUILD_TESTING "Build the IceT tests" ON)
-set(ICET_MAGIC_K 8 CACHE STRING "Preferred group size of radix-k and radix-kr (> 1)")
-set(ICET_MAX_IMAGE_SPLIT 500000 CACHE STRING "Upper bound on image partitions (> 0)")
-set(ICET_LAYER_COUNT_T IceTUnsignedInt8 CACHE STRING
-    "Integer type of per-pixel fragment counts in layered images")
-if(BUILD_SHARED_LIBS)
-  set(ICET_BUILD_SHARED_LIBS 1)
+option(ICET_BUILD_TESTING "Build the IceT tests (needs ICET_USE_MPI)" ON)
+mark_as_advanced(ICET_BUILD_TESTING)
+option(ICET_SANITIZE
+  "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ICET_WARNINGS_AS_ERRORS "Compile IceT's own sources with -Werror" OFF)
+mark_as_advanced(ICET_WARNINGS_AS_ERRORS)
+set(ICET_BUILD_SHARED_LIBS ${BUILD_SHARED_LIBS})
+
+include(IceTConfigureValues)   # ICET_MAGIC_K, ICET_MAX_IMAGE_SPLIT, ICET_LAYER_COUNT_T
+include(IceTSanitize)          # ICET_SANITIZE flags, before any target
+
+# Install layout; a parent project may set these before add_subdirectory.
+foreach(pair BIN:bin INCLUDE:include LIB:lib MAN:share/man)
+  string(REPLACE ":" ";" pair "${pair}")
+  list(GET pair 0 key)
+  list(GET pair 1 default)
+  if(NOT DEFINED ICET_INSTALL_${key}_DIR)
+    set(ICET_INSTALL_${key}_DIR ${default})
+  endif()
+endforeach()
+if(NOT ICET_INSTALL_EXPORT_NAME)
+  set(ICET_INSTALL_EXPORT_NAME IceTTargets)
 endif()
 
+# ---- Generated IceTConfig.h -----------------------------------------------
 include(CheckTypeSize)
 foreach(t char short int long "long long" __int64 float double "void *")
   string(TOUPPER "${t}" T)
@@ -31,33 +61,83 @@ foreach(t char short int long "long long" __int64 float double "void *")
 endforeach()
 
 configure_file(src/include/IceTConfig.h.in
-  ${CMAKE_CURRENT_BINARY_DIR}/src/include/IceTConfig.h @ONLY)
+  ${PROJECT_BINARY_DIR}/src/include/IceTConfig.h @ONLY)
 
-set(LIBRARY_OUTPUT_PATH ${CMAKE_BINARY_DIR}/lib)
-set(EXECUTABLE_OUTPUT_PATH ${CMAKE_BINARY_DIR}/bin)
+# ---- Compiler settings ------------------------------------------------------
+if(NOT DEFINED LIBRARY_OUTPUT_PATH)
+  set(LIBRARY_OUTPUT_PATH ${PROJECT_BINARY_DIR}/lib CACHE PATH
+    "Single output directory for all libraries.")
+endif()
+if(NOT DEFINED EXECUTABLE_OUTPUT_PATH)
+  set(EXECUTABLE_OUTPUT_PATH ${PROJECT_BINARY_DIR}/bin CACHE PATH
+    "Single output directory for all executables.")
+endif()
+mark_as_advanced(LIBRARY_OUTPUT_PATH EXECUTABLE_OUTPUT_PATH)
 
+# DEBUG turns on the library's internal consistency checks.
+add_compile_definitions($<$<CONFIG:Debug>:DEBUG>)
+
+# Upstream's warning set (tests use it too).  scripts/test.sh turns on
+# ICET_WARNINGS_AS_ERRORS, so CI holds the code to it.
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  set(ICET_WARNING_FLAGS -Wall -Wextra -Wformat-security -Wshadow
-      -Wpointer-arith -Wno-long-long)
+  set(ICET_WARNING_FLAGS -Wall -Wno-long-long -Wextra -Wformat-security
+      -Wshadow -Wunused -Wreturn-type -Wpointer-arith
+      -Wdeclaration-after-statement)
+  if(ICET_WARNINGS_AS_ERRORS)
+    list(APPEND ICET_WARNING_FLAGS -Werror)
+  endif()
 endif()
 
+# ---- Libraries -------------------------------------------------------------
 file(GLOB ICET_CORE_SOURCES CONFIGURE_DEPENDS
   src/ice-t/*.c src/strategies/*.c)
 add_library(IceTCore ${ICET_CORE_SOURCES})
 target_include_directories(IceTCore PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/src/include>)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/include>
+  $<INSTALL_INTERFACE:${ICET_INSTALL_INCLUDE_DIR}>)
 target_compile_options(IceTCore PRIVATE ${ICET_WARNING_FLAGS})
-target_link_libraries(IceTCore PUBLIC m)
+if(UNIX)
+  target_link_libraries(IceTCore PUBLIC m)
+endif()
+set(ICET_LIBRARY_TARGETS IceTCore)
 
 if(ICET_USE_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
   add_library(IceTMPI src/communication/mpi.c)
   target_compile_options(IceTMPI PRIVATE ${ICET_WARNING_FLAGS})
   target_link_libraries(IceTMPI PUBLIC IceTCore MPI::MPI_C)
+  list(APPEND ICET_LIBRARY_TARGETS IceTMPI)
+
+  # Ranks of upstream-style tests; IceTConfig.cmake passes it on.
+  if(MPIEXEC_MAX_NUMPROCS)
+    set(icet_np ${MPIEXEC_MAX_NUMPROCS})
+  else()
+    set(icet_np 2)
+  endif()
+  set(ICET_MPI_MAX_NUMPROCS ${icet_np} CACHE STRING
+    "Number of ranks of tests that run at the machine's size")
+  mark_as_advanced(ICET_MPI_MAX_NUMPROCS)
 endif()
 
+# No VERSION/SOVERSION: the SONAME is the file name, as upstream.  Installed
+# libraries find each other next to themselves.
+set_target_properties(${ICET_LIBRARY_TARGETS} PROPERTIES
+  INSTALL_RPATH "$ORIGIN")
+
+# ---- Tests ----------------------------------------------------------------
 include(CTest)
 if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
   add_subdirectory(tests)
+  include(IceTTestCommand)     # ICET_TEST_MPIEXEC for the directories below
+  add_subdirectory(tests/conformance)
+  add_subdirectory(tests/consumer)
 endif()
+
+# The main job (a picture from 4 ranks); needs MPI and libpng.
+if(ICET_USE_MPI)
+  add_subdirectory(tests/mainjob)
+endif()
+
+# Last, so that IceTConfig.cmake records the final MPIEXEC_PREFLAGS.
+include(IceTInstall)

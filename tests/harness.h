@@ -53,12 +53,17 @@ int th_fail(const char *file, int line, const char *format, ...)
 #endif
     ;
 
+/* th_pass_() rather than 1, so a constant condition used as a statement
+ * does not warn "statement with no effect". */
+static inline int th_pass_(void) { return 1; }
 #define TH_CHECK(cond, ...) \
-    ((cond) ? 1 : th_fail(__FILE__, __LINE__, __VA_ARGS__))
+    ((cond) ? th_pass_() : th_fail(__FILE__, __LINE__, __VA_ARGS__))
+/* Evaluates each argument once. */
 #define TH_CHECK_INT(actual, expected)                                       \
-    TH_CHECK((long long)(actual) == (long long)(expected),                   \
-             "%s = %lld, expected %lld", #actual,                            \
-             (long long)(actual), (long long)(expected))
+    th_check_int((long long)(actual), (long long)(expected), #actual,        \
+                 __FILE__, __LINE__)
+int th_check_int(long long actual, long long expected, const char *what,
+                 const char *file, int line);
 /* Calls icetGetError() (which clears it) and compares. */
 #define TH_CHECK_ICET_ERROR(expected)                                        \
     th_check_icet_error((expected), __FILE__, __LINE__)
@@ -73,6 +78,12 @@ int th_check_bytes(const void *actual, const void *expected, size_t n,
 
 /* Failures of this rank over the whole test so far. */
 int th_failures(void);
+
+/* Harness self-tests: failures recorded between these two calls are
+ * counted instead of reported (they do not fail the configuration);
+ * th_expect_failures_end() returns how many there were.  Local. */
+void th_expect_failures_begin(void);
+int th_expect_failures_end(void);
 
 /* Deterministic random numbers (xorshift), independent of libc. */
 typedef struct { unsigned long long s; } th_rng;

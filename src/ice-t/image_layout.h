@@ -88,4 +88,70 @@ static inline IceTBoolean icetDepthFormatValid(IceTEnum format)
     return format == ICET_IMAGE_DEPTH_FLOAT || format == ICET_IMAGE_DEPTH_NONE;
 }
 
+/* ---- Added by the image-handling work (image.c, sparse_image.c) -------- */
+
+#include <string.h>
+
+/* Pointer images (magic ICET_IMAGE_POINTERS_MAGIC_NUM) live in one process
+ * only, so their layout is ours: the 28-byte header (field 6 = -1), then
+ * the colour pointer at byte 28 and the depth pointer right after it, each
+ * stored with memcpy so no alignment is assumed (28 is not pointer-aligned
+ * on LP64).  Size 28 + 2*sizeof(void *), 44 on LP64, as upstream.  A
+ * pointer whose format is NONE is stored as NULL. */
+#define ICET_IMAGE_POINTER_COLOR_OFFSET ICET_IMAGE_HEADER_BYTES
+#define ICET_IMAGE_POINTER_DEPTH_OFFSET \
+    (ICET_IMAGE_HEADER_BYTES + (IceTSizeType)sizeof(const IceTVoid *))
+
+/* Layered pointer images keep their pointers elsewhere (layered work); the
+ * mask here only makes them read-only too. */
+static inline IceTBoolean icetImageIsPointerImage(const IceTImage image)
+{
+    const IceTInt *h = icetImageHeaderConst(image);
+    return h != NULL
+        && (h[ICET_IMAGE_MAGIC_NUM_INDEX] & ~ICET_IMAGE_FLAG_LAYERED)
+               == ICET_IMAGE_POINTERS_MAGIC_NUM;
+}
+static inline const IceTVoid *icetImagePointerAt(const IceTImage image,
+                                                 IceTSizeType offset)
+{
+    const IceTVoid *p;
+    memcpy(&p, (const IceTByte *)image.opaque_internals + offset, sizeof(p));
+    return p;
+}
+
+/* Sparse images.  The header's formats say what a pixel record holds:
+ * record = colour bytes of field 1 + depth bytes of field 2, always.  In
+ * BLEND mode a sparse image is stamped with depth format NONE
+ * (icetSparseImageAssignBuffer, icetGetStateBufferSparseImage) because its
+ * records hold colour only, even when the full images carry depth; so
+ * encoders and decoders take the record size from the sparse header and
+ * never from ICET_COMPOSITE_MODE.  Runs start at byte 28 (IceTInt-aligned);
+ * a cleared image is the single run (w*h, 0): 36 bytes. */
+static inline IceTSizeType icetSparseImageRecordBytes(const IceTInt *header)
+{
+    return icetColorFormatBytes((IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX])
+        + icetDepthFormatBytes((IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]);
+}
+/* ICET_COLOR_FORMAT / ICET_DEPTH_FORMAT of the current context; a value
+ * that is not a known format raises ICET_INVALID_ENUM and gives NONE. */
+void icetImageStateFormats(IceTEnum *color_format, IceTEnum *depth_format);
+
+#define ICET_SPARSE_RUN_HEADER_BYTES \
+    ((IceTSizeType)(2*sizeof(IceTRunLengthType)))
+#define ICET_SPARSE_IMAGE_CLEARED_BYTES \
+    (ICET_IMAGE_HEADER_BYTES + ICET_SPARSE_RUN_HEADER_BYTES)
+
+/* The exact bound of icetSparseImageBufferSize for a record size, in 64
+ * bits so callers can check it against IceTSizeType. */
+static inline IceTInt64 icetSparseImageBound64(IceTInt64 num_pixels,
+                                               IceTInt64 record_bytes)
+{
+    IceTInt64 bound = (IceTInt64)ICET_SPARSE_IMAGE_CLEARED_BYTES
+                    + num_pixels*record_bytes;
+    if (record_bytes < 8) {
+        bound += (8 - record_bytes)*((num_pixels + 1)/2);
+    }
+    return bound;
+}
+
 #endif /* ICET_IMAGE_LAYOUT_H */

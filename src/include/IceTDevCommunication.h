@@ -1,9 +1,18 @@
 /* IceTDevCommunication.h - collective and point-to-point operations on the
  * current context's communicator.
  *
- * Counts are in elements of `datatype`.  Every wrapper adds the bytes it
- * sends to ICET_BYTES_SENT and checks its arguments before they reach the
- * communicator.
+ * Counts are in elements of `datatype` (ICET_BOOLEAN, ICET_BYTE, ICET_SHORT,
+ * ICET_INT, ICET_FLOAT or ICET_DOUBLE; others raise ICET_INVALID_ENUM).
+ * Every wrapper checks its arguments before they reach the communicator: a
+ * negative count, a NULL buffer for a non-empty message, a negative tag or
+ * a rank outside the communicator raises ICET_INVALID_VALUE and the call
+ * does nothing (returning ICET_COMM_REQUEST_NULL / ICET_COMM_NULL / -1).
+ * Counts above 2^30 raise a warning.
+ *
+ * ICET_BYTES_SENT grows by the bytes this rank hands over: count elements
+ * for Send, Isend and Sendrecv, sendcount elements for Gather, Gatherv and
+ * Allgather (also when in place), sendcount elements per rank for
+ * Alltoall.  It saturates at the largest int.
  */
 
 #ifndef ICET_DEV_COMMUNICATION_H
@@ -15,7 +24,9 @@
 extern "C" {
 #endif
 
-/* As sendbuf of a gather: "my part is already in place in recvbuf". */
+/* As sendbuf of Gather, Gatherv, Allgather or Alltoall: "my part is already
+ * in place in recvbuf" (at my slot: rank*sendcount elements, or
+ * recvoffsets[rank] for Gatherv), so recvbuf is needed on every rank. */
 #define ICET_IN_PLACE_COLLECT ((void *)(-1))
 
 ICET_EXPORT IceTCommunicator icetCommDuplicate(void);
@@ -71,7 +82,10 @@ ICET_EXPORT IceTCommRequest icetCommIrecv(void *buf,
                                           IceTEnum datatype,
                                           int src,
                                           int tag);
+/* Waiting frees the request and sets it to ICET_COMM_REQUEST_NULL; waiting
+ * on ICET_COMM_REQUEST_NULL returns at once. */
 ICET_EXPORT void icetCommWait(IceTCommRequest *request);
+/* Index of the finished request, or -1 if none was active. */
 ICET_EXPORT int icetCommWaitany(int count, IceTCommRequest *array_of_requests);
 ICET_EXPORT void icetCommWaitall(int count, IceTCommRequest *array_of_requests);
 ICET_EXPORT int icetCommSize(void);
@@ -92,18 +106,43 @@ ICET_EXPORT int icetFindMyRankInGroup(const int *group,
  * probe (the MPI layer does, with MPI_Probe) registers a probe function for
  * each communicator it creates; the core keeps a table keyed by the
  * communicator pointer, so IceTCommunicatorStruct keeps upstream's layout.
- * For a communicator without a registered probe (one written for upstream)
- * the sized send/receive below fall back to sending the byte count first.
  * Both ends of a message use the same communicator type, so they agree on
- * the protocol.
+ * the protocol.  All pieces of one message carry the same tag.
+ *
+ *   Size first (the general form): one ICET_INT message holding num_bytes,
+ *   then the payload as ceil(num_bytes / ICET_COMM_SIZED_CHUNK) ICET_BYTE
+ *   messages (none for an empty payload).
+ *
+ *   With a probe, a payload of 1 .. ICET_COMM_SIZED_CHUNK-1 bytes travels
+ *   as that one ICET_BYTE message, whose size the receiver probes.  Any
+ *   other payload (empty, or a chunk or more) is announced by an empty
+ *   ICET_BYTE message followed by the size-first form.
+ *
+ * So no piece exceeds one chunk unless the receiver accepted its size: a
+ * message larger than the receiver's max_bytes is drained piece by piece
+ * through a buffer of at most one chunk (MPI cannot receive part of a
+ * message, and truncated receives are not safe in every MPI), the receive
+ * returns NULL with ICET_INVALID_VALUE, and the next message arrives
+ * intact.  The receiver checks a size before it allocates anything; a
+ * negative size header means the peers disagree on the protocol: an error
+ * is raised and nothing more is received.
+ *
+ * ICET_BYTES_SENT grows by num_bytes for a one-message payload and by
+ * num_bytes + 4 (the header) otherwise.
  * ------------------------------------------------------------------ */
 
-/* Blocks until a message from src with tag is ready; returns its size in
- * bytes, or -1 on failure (after raising an error). */
+/* Largest piece of a sized message (bounds the drain buffer). */
+#define ICET_COMM_SIZED_CHUNK ((IceTSizeType)(1 << 22))
+
+/* Blocks until a message from src with tag is ready and returns its size in
+ * bytes without receiving it, or -1 on failure (after raising an error). */
 typedef IceTSizeType (*IceTCommProbeFunction)(IceTCommunicator self,
                                               int src,
                                               int tag);
 
+/* The table is process-wide (communicators outlive contexts).  Registering
+ * again replaces the function.  A communicator must unregister before it is
+ * freed, or a later one at the same address would inherit its entry. */
 ICET_EXPORT void icetCommRegisterProbe(IceTCommunicator comm,
                                        IceTCommProbeFunction probe);
 ICET_EXPORT void icetCommUnregisterProbe(IceTCommunicator comm);
@@ -116,15 +155,19 @@ ICET_EXPORT void icetCommSendSized(const void *buf,
                                    int dest,
                                    int tag);
 /* Receives a message sent with icetCommSendSized into state buffer
- * buf_pname, grown to fit at most max_bytes (a larger message raises
- * ICET_INVALID_VALUE, is drained, and NULL is returned).  Stores the size in
- * *num_bytes. */
+ * buf_pname, grown to fit (at least 1 byte, so an empty message gives a
+ * non-NULL pointer).  A message larger than max_bytes raises
+ * ICET_INVALID_VALUE, is consumed anyway, and NULL is returned.  Stores the
+ * size in *num_bytes (0 on failure; num_bytes may be NULL).  Bad arguments
+ * raise an error and receive nothing. */
 ICET_EXPORT void *icetCommRecvSized(IceTEnum buf_pname,
                                     int src,
                                     int tag,
                                     IceTSizeType max_bytes,
                                     IceTSizeType *num_bytes);
-/* Both at once, without deadlock when two ranks exchange. */
+/* Both at once, without deadlock when two ranks exchange (the sends are
+ * posted non-blocking before the receive).  sendbuf must not lie in the
+ * state buffer recvbuf_pname, which the receive may reallocate. */
 ICET_EXPORT void *icetCommSendrecvSized(const void *sendbuf,
                                         IceTSizeType send_bytes,
                                         int dest,

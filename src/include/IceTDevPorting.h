@@ -24,6 +24,7 @@ ICET_EXPORT IceTInt icetTypeWidth(IceTEnum type);
 ICET_EXPORT IceTBoolean icetGetEnv(const char *variable_name,
                                    char *buffer,
                                    IceTSizeType buffer_size);
+/* Sets (overwrites) an environment variable; a NULL value removes it. */
 ICET_EXPORT void icetPutEnv(const char *name, const char *value);
 
 /* snprintf that always terminates; returns what snprintf returns. */

@@ -76,7 +76,9 @@ ICET_EXPORT IceTVoid **icetStateAllocatePointer(IceTEnum pname,
                                                 IceTSizeType num_entries);
 
 /* A scratch byte buffer of at least num_bytes kept in slot pname; its
- * contents survive only while nobody else resizes the slot. */
+ * contents survive only while nobody else resizes the slot.  A request the
+ * buffer already covers returns it unchanged (same time stamp); the result
+ * is non-NULL even for 0 bytes, NULL only after an error. */
 ICET_EXPORT IceTVoid *icetGetStateBuffer(IceTEnum pname,
                                          IceTSizeType num_bytes);
 

@@ -1,0 +1,20 @@
+# IceTSanitize.cmake - ICET_SANITIZE=ON builds the library, the tests and
+# the main job with AddressSanitizer and UndefinedBehaviorSanitizer.
+#
+# Every finding aborts (-fno-sanitize-recover), so a test that trips one
+# fails instead of printing and passing.  tests/sanitizers/lsan.supp holds
+# the suppressions for Open MPI's own leaks; cmake/IceTTestEnvironment.cmake
+# puts it into the environment of every CTest test.
+
+if(NOT ICET_SANITIZE)
+  return()
+endif()
+if(NOT CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  message(FATAL_ERROR "ICET_SANITIZE needs gcc or clang (have ${CMAKE_C_COMPILER_ID}).")
+endif()
+
+set(ICET_SANITIZE_FLAGS
+  -fsanitize=address,undefined -fno-sanitize-recover=all
+  -fno-omit-frame-pointer)
+add_compile_options(${ICET_SANITIZE_FLAGS})
+add_link_options(${ICET_SANITIZE_FLAGS})

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# main-job.sh - installs what a fresh Debian machine lacks, builds the
+# library and the main job, and runs the main job on 4 ranks.  The pictures
+# land in ./out (or $ICET_OUTPUT_DIR).
+#
+#   scripts/main-job.sh [main job options...]    e.g. scripts/main-job.sh -s 256
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${ICET_BUILD_DIR:-$root/build/release}
+out=${ICET_OUTPUT_DIR:-$PWD/out}
+jobs=${ICET_JOBS:-$(nproc 2>/dev/null || echo 2)}
+
+"$root/scripts/install-deps.sh"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$jobs" --target mainjob
+
+# mpiexec and its flags as the build configured them (Open MPI needs extra
+# flags as root and with more ranks than cores).
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
+mpiexec=$(cache MPIEXEC_EXECUTABLE)
+numproc_flag=$(cache MPIEXEC_NUMPROC_FLAG)
+read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ')"
+
+"$mpiexec" "${numproc_flag:--n}" 4 "${preflags[@]}" "$build/bin/mainjob" -o "$out" "$@"
+echo "main-job.sh: the pictures are in $out"
+ls -l "$out"

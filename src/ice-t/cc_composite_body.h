@@ -1,0 +1,95 @@
+/* cc_composite_body.h - template body: compositing two sparse images (front
+ * and back, same pixel count) into a third, without decoding.
+ *
+ * Both inputs are walked run by run.  Where both are inactive the output is
+ * inactive; where only one is active its records are copied a stretch per
+ * memcpy; only where both are active is each pixel merged.  The output has
+ * canonical runs (the writer of split_body.h).
+ *
+ * Defines   static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
+ *                   IceTSparseCursor *back, IceTSizeType num_pixels,
+ *                   IceTByte *out);
+ * returning the end of the output, or NULL when an input's runs are
+ * corrupt (nothing is read out of bounds).
+ *
+ * Macros expected (all are #undef'd at the end of this file):
+ *   ICETCC_FUNCTION       name of the function to define.
+ *   ICETCC_SPLIT_NAME(x)  the ICETS_NAME of a split_body.h instantiation
+ *                         for the same record format (its cursor, writer
+ *                         and record-taking functions are used).
+ *   ICETCC_MERGE(f, b, w) merges the record at front cursor f's pos with
+ *                         the one at back cursor b's pos into writer w:
+ *                         writes the result at w->out and advances f->pos,
+ *                         b->pos and w->out past their records.  Classic:
+ *                         the nearer depth, or "front over back".
+ *                         Layered: the fragment lists merged by depth (the
+ *                         hook also adds the fragments to w->frags and
+ *                         takes them from f->frags_left, b->frags_left).
+ */
+
+#ifndef ICETCC_FUNCTION
+#error "cc_composite_body.h needs ICETCC_FUNCTION"
+#endif
+#ifndef ICETCC_SPLIT_NAME
+#error "cc_composite_body.h needs ICETCC_SPLIT_NAME"
+#endif
+#ifndef ICETCC_MERGE
+#error "cc_composite_body.h needs ICETCC_MERGE"
+#endif
+
+static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
+                                 IceTSparseCursor *back,
+                                 IceTSizeType num_pixels,
+                                 IceTByte *out)
+{
+    IceTSparseWriter writer;
+    IceTSparseWriter *w = &writer;
+    IceTSizeType left = num_pixels;
+
+    ICETCC_SPLIT_NAME(WriterBegin)(w, out);
+    while (left > 0) {
+        IceTSizeType k, bytes, frags;
+        const IceTByte *src;
+        while (front->inactive_left == 0 && front->active_left == 0) {
+            if (!ICETCC_SPLIT_NAME(LoadRun)(front)) return NULL;
+        }
+        while (back->inactive_left == 0 && back->active_left == 0) {
+            if (!ICETCC_SPLIT_NAME(LoadRun)(back)) return NULL;
+        }
+        if (front->inactive_left > 0 && back->inactive_left > 0) {
+            k = front->inactive_left < back->inactive_left
+              ? front->inactive_left : back->inactive_left;
+            ICETCC_SPLIT_NAME(WriterAddInactive)(w, k);
+            front->inactive_left -= k;
+            back->inactive_left -= k;
+        } else if (front->inactive_left > 0) {
+            k = front->inactive_left < back->active_left
+              ? front->inactive_left : back->active_left;
+            src = ICETCC_SPLIT_NAME(Take)(back, k, &bytes, &frags);
+            ICETCC_SPLIT_NAME(WriterAddRecords)(w, src, k, bytes, frags);
+            front->inactive_left -= k;
+        } else if (back->inactive_left > 0) {
+            k = front->active_left < back->inactive_left
+              ? front->active_left : back->inactive_left;
+            src = ICETCC_SPLIT_NAME(Take)(front, k, &bytes, &frags);
+            ICETCC_SPLIT_NAME(WriterAddRecords)(w, src, k, bytes, frags);
+            back->inactive_left -= k;
+        } else {
+            IceTSizeType i;
+            k = front->active_left < back->active_left
+              ? front->active_left : back->active_left;
+            for (i = 0; i < k; i++) {
+                ICETCC_MERGE(front, back, w);
+            }
+            front->active_left -= k;
+            back->active_left -= k;
+            w->active += (IceTUInt)k;
+        }
+        left -= k;
+    }
+    return ICETCC_SPLIT_NAME(WriterEnd)(w);
+}
+
+#undef ICETCC_FUNCTION
+#undef ICETCC_SPLIT_NAME
+#undef ICETCC_MERGE

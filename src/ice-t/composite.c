@@ -1,0 +1,520 @@
+/* composite.c - merging two images pixel by pixel: full into full, sparse
+ * into full (at an offset) and sparse with sparse into sparse.
+ *
+ * Z_BUFFER: the strictly nearer depth wins, so ties keep the destination
+ * (full targets) or the FRONT argument (sparse with sparse, which has no
+ * destination; the order-independent result is the same either way).
+ * BLEND: premultiplied "front over back" with the macros of IceTDevImage.h
+ * (bytes round to nearest and clamp).  The formats of both sides must
+ * match (ICET_INVALID_VALUE); Z_BUFFER needs depth (ICET_INVALID_OPERATION).
+ */
+
+#include "sparse_records.h"
+
+#include <IceTDevImage.h>
+#include <IceTDevTiming.h>
+
+/* Cursors and writer for the sparse-with-sparse body. */
+#define ICETS_NAME(x) x##Classic
+#include "split_body.h"
+
+/* ---- Merges of one record into a full-image pixel ----------------------- */
+
+#define ICET_Z_INTO(rec, co, dp, color_bytes)                                \
+    do {                                                                     \
+        const IceTFloat icet_z_ = icetLoadF32((rec) + (color_bytes));        \
+        if (icet_z_ < icetLoadF32(dp)) {                                     \
+            memcpy((co), (rec), (color_bytes));                              \
+            icetStoreF32((dp), icet_z_);                                     \
+        }                                                                    \
+    } while (0)
+/* Float colours go through locals: records need not be float aligned. */
+#define ICET_FLOAT_INTO(rec, co, src_on_top)                                 \
+    do {                                                                     \
+        IceTFloat icet_s_[4], icet_d_[4];                                    \
+        memcpy(icet_s_, (rec), 16);                                          \
+        memcpy(icet_d_, (co), 16);                                           \
+        if (src_on_top) { ICET_OVER_FLOAT(icet_s_, icet_d_); }               \
+        else            { ICET_UNDER_FLOAT(icet_s_, icet_d_); }              \
+        memcpy((co), icet_d_, 16);                                           \
+    } while (0)
+
+#define ICETP_FUNCTION       icetCompositeIntoZUByte
+#define ICETP_COLOR_BYTES    4
+#define ICETP_DEPTH_BYTES    4
+#define ICETP_MERGE(rec, co, dp) ICET_Z_INTO(rec, co, dp, 4)
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoZFloat
+#define ICETP_COLOR_BYTES    16
+#define ICETP_DEPTH_BYTES    4
+#define ICETP_MERGE(rec, co, dp) ICET_Z_INTO(rec, co, dp, 16)
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoZRGBFloat
+#define ICETP_COLOR_BYTES    12
+#define ICETP_DEPTH_BYTES    4
+#define ICETP_MERGE(rec, co, dp) ICET_Z_INTO(rec, co, dp, 12)
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoZDepthOnly
+#define ICETP_COLOR_BYTES    0
+#define ICETP_DEPTH_BYTES    4
+#define ICETP_MERGE(rec, co, dp) ICET_Z_INTO(rec, co, dp, 0)
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoOverUByte
+#define ICETP_COLOR_BYTES    4
+#define ICETP_DEPTH_BYTES    0
+#define ICETP_MERGE(rec, co, dp) \
+    ICET_OVER_UBYTE((const IceTUByte *)(rec), (IceTUByte *)(co))
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoUnderUByte
+#define ICETP_COLOR_BYTES    4
+#define ICETP_DEPTH_BYTES    0
+#define ICETP_MERGE(rec, co, dp) \
+    ICET_UNDER_UBYTE((const IceTUByte *)(rec), (IceTUByte *)(co))
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoOverFloat
+#define ICETP_COLOR_BYTES    16
+#define ICETP_DEPTH_BYTES    0
+#define ICETP_MERGE(rec, co, dp) ICET_FLOAT_INTO(rec, co, 1)
+#include "composite_body.h"
+
+#define ICETP_FUNCTION       icetCompositeIntoUnderFloat
+#define ICETP_COLOR_BYTES    16
+#define ICETP_DEPTH_BYTES    0
+#define ICETP_MERGE(rec, co, dp) ICET_FLOAT_INTO(rec, co, 0)
+#include "composite_body.h"
+
+/* ---- Merges of two records into a sparse output ------------------------- */
+
+/* Front wins unless back is strictly nearer. */
+#define ICET_Z_PAIR(f, b, w, color_bytes)                                    \
+    do {                                                                     \
+        const IceTSizeType icet_rec_ = (color_bytes) + 4;                    \
+        const IceTByte *icet_win_ =                                          \
+            icetLoadF32((b)->pos + (color_bytes))                            \
+                < icetLoadF32((f)->pos + (color_bytes))                      \
+            ? (b)->pos : (f)->pos;                                           \
+        memcpy((w)->out, icet_win_, (size_t)icet_rec_);                      \
+        (w)->out += icet_rec_;                                               \
+        (f)->pos += icet_rec_;                                               \
+        (b)->pos += icet_rec_;                                               \
+    } while (0)
+#define ICET_UBYTE_PAIR(f, b, w)                                             \
+    do {                                                                     \
+        ICET_BLEND_UBYTE((const IceTUByte *)(f)->pos,                        \
+                         (const IceTUByte *)(b)->pos, (IceTUByte *)(w)->out);\
+        (w)->out += 4;                                                       \
+        (f)->pos += 4;                                                       \
+        (b)->pos += 4;                                                       \
+    } while (0)
+#define ICET_FLOAT_PAIR(f, b, w)                                             \
+    do {                                                                     \
+        IceTFloat icet_f_[4], icet_b_[4];                                    \
+        memcpy(icet_f_, (f)->pos, 16);                                       \
+        memcpy(icet_b_, (b)->pos, 16);                                       \
+        ICET_BLEND_FLOAT(icet_f_, icet_b_, icet_f_);                         \
+        memcpy((w)->out, icet_f_, 16);                                       \
+        (w)->out += 16;                                                      \
+        (f)->pos += 16;                                                      \
+        (b)->pos += 16;                                                      \
+    } while (0)
+
+#define ICETCC_FUNCTION      icetCompositeSparseZUByte
+#define ICETCC_SPLIT_NAME(x) x##Classic
+#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 4)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseZFloat
+#define ICETCC_SPLIT_NAME(x) x##Classic
+#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 16)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseZRGBFloat
+#define ICETCC_SPLIT_NAME(x) x##Classic
+#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 12)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseZDepthOnly
+#define ICETCC_SPLIT_NAME(x) x##Classic
+#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 0)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseBlendUByte
+#define ICETCC_SPLIT_NAME(x) x##Classic
+#define ICETCC_MERGE(f, b, w) ICET_UBYTE_PAIR(f, b, w)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseBlendFloat
+#define ICETCC_SPLIT_NAME(x) x##Classic
+#define ICETCC_MERGE(f, b, w) ICET_FLOAT_PAIR(f, b, w)
+#include "cc_composite_body.h"
+
+#undef ICET_Z_INTO
+#undef ICET_Z_PAIR
+#undef ICET_UBYTE_PAIR
+#undef ICET_FLOAT_PAIR
+
+/* ---- Checks ------------------------------------------------------------- */
+
+/* The sparse format a composite in this mode needs for a colour format:
+ * ICET_TRUE when blending can handle it. */
+static IceTBoolean icetBlendableColor(IceTEnum color_format)
+{
+    return color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+        || color_format == ICET_IMAGE_COLOR_RGBA_FLOAT;
+}
+
+/* Checks a sparse image against the mode and a colour format it must
+ * have; raises and returns ICET_FALSE when they do not fit. */
+static IceTBoolean icetSparseFitsMode(const IceTSparseImage sparse,
+                                      IceTEnum mode,
+                                      IceTEnum color_format,
+                                      const char *who)
+{
+    const IceTInt *header = icetSparseImageHeaderConst(sparse);
+    const IceTEnum sc = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    const IceTEnum sd = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        if (sd != ICET_IMAGE_DEPTH_FLOAT) {
+            icetRaiseError(ICET_INVALID_OPERATION,
+                           "%s: Z_BUFFER compositing needs depth.", who);
+            return ICET_FALSE;
+        }
+    } else if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        if (sd != ICET_IMAGE_DEPTH_NONE || !icetBlendableColor(sc)) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "%s: cannot blend sparse images of formats"
+                           " 0x%X/0x%X.", who, (unsigned)sc, (unsigned)sd);
+            return ICET_FALSE;
+        }
+    } else {
+        icetRaiseError(ICET_INVALID_ENUM, "%s: bad composite mode 0x%X.",
+                       who, (unsigned)mode);
+        return ICET_FALSE;
+    }
+    if (sc != color_format) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: colour formats 0x%X and 0x%X differ.", who,
+                       (unsigned)sc, (unsigned)color_format);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
+/* ---- Full into full ----------------------------------------------------- */
+
+/* One loop per format and mode: callers pass constants. */
+static inline void icetCompositeFull(IceTByte *dc, IceTByte *dd,
+                                     const IceTByte *sc, const IceTByte *sd,
+                                     IceTSizeType n, IceTSizeType color_bytes,
+                                     IceTBoolean z_mode, IceTBoolean is_float,
+                                     IceTBoolean src_on_top)
+{
+    IceTSizeType i;
+    if (z_mode) {
+        for (i = 0; i < n; i++) {
+            const IceTFloat z = icetLoadF32(sd + 4*i);
+            if (z < icetLoadF32(dd + 4*i)) {
+                memcpy(dc + i*color_bytes, sc + i*color_bytes,
+                       (size_t)color_bytes);
+                icetStoreF32(dd + 4*i, z);
+            }
+        }
+    } else if (!is_float) {
+        for (i = 0; i < n; i++) {
+            const IceTUByte *s = (const IceTUByte *)sc + 4*i;
+            IceTUByte *d = (IceTUByte *)dc + 4*i;
+            if (src_on_top) { ICET_OVER_UBYTE(s, d); }
+            else            { ICET_UNDER_UBYTE(s, d); }
+        }
+    } else {
+        for (i = 0; i < n; i++) {
+            ICET_FLOAT_INTO(sc + 16*i, dc + 16*i, src_on_top);
+        }
+    }
+}
+
+void icetComposite(IceTImage destBuffer,
+                   const IceTImage srcBuffer,
+                   int srcOnTop)
+{
+    static const char who[] = "icetComposite";
+    const IceTEnum mode = icetCurrentCompositeMode();
+    IceTEnum color_format, depth_format;
+    IceTSizeType n, color_bytes, depth_bytes;
+    IceTByte *dc, *dd;
+    const IceTByte *sc, *sd;
+
+    if (icetImageIsNull(destBuffer) || icetImageIsNull(srcBuffer)) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);
+        return;
+    }
+    color_format = icetImageGetColorFormat(destBuffer);
+    depth_format = icetImageGetDepthFormat(destBuffer);
+    n = icetImageGetNumPixels(destBuffer);
+    if (color_format != icetImageGetColorFormat(srcBuffer)
+        || depth_format != icetImageGetDepthFormat(srcBuffer)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: images of different formats.", who);
+        return;
+    }
+    if (n != icetImageGetNumPixels(srcBuffer)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: images of %d and %d pixels.", who, (int)n,
+                       (int)icetImageGetNumPixels(srcBuffer));
+        return;
+    }
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER
+        && depth_format != ICET_IMAGE_DEPTH_FLOAT) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s: Z_BUFFER compositing needs a depth buffer.", who);
+        return;
+    }
+    if (mode != ICET_COMPOSITE_MODE_Z_BUFFER
+        && mode != ICET_COMPOSITE_MODE_BLEND) {
+        icetRaiseError(ICET_INVALID_ENUM, "%s: bad composite mode 0x%X.",
+                       who, (unsigned)mode);
+        return;
+    }
+
+    dc = (IceTByte *)icetImageGetColorVoid(destBuffer, &color_bytes);
+    dd = (IceTByte *)icetImageGetDepthVoid(destBuffer, &depth_bytes);
+    sc = (const IceTByte *)icetImageGetColorConstVoid(srcBuffer, NULL);
+    sd = (const IceTByte *)icetImageGetDepthConstVoid(srcBuffer, NULL);
+    if (dc == NULL || dd == NULL) return;     /* read-only: already raised */
+    if ((color_bytes > 0 && sc == NULL) || (depth_bytes > 0 && sd == NULL)) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: source without pixels.",
+                       who);
+        return;
+    }
+
+    icetTimingBlendBegin();
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        switch (color_format) {
+          case ICET_IMAGE_COLOR_RGBA_UBYTE:
+            icetCompositeFull(dc, dd, sc, sd, n, 4, 1, 0, 0); break;
+          case ICET_IMAGE_COLOR_RGBA_FLOAT:
+            icetCompositeFull(dc, dd, sc, sd, n, 16, 1, 0, 0); break;
+          case ICET_IMAGE_COLOR_RGB_FLOAT:
+            icetCompositeFull(dc, dd, sc, sd, n, 12, 1, 0, 0); break;
+          default:
+            icetCompositeFull(dc, dd, sc, sd, n, 0, 1, 0, 0); break;
+        }
+    } else if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        if (srcOnTop) icetCompositeFull(dc, dd, sc, sd, n, 4, 0, 0, 1);
+        else          icetCompositeFull(dc, dd, sc, sd, n, 4, 0, 0, 0);
+    } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+        if (srcOnTop) icetCompositeFull(dc, dd, sc, sd, n, 16, 0, 1, 1);
+        else          icetCompositeFull(dc, dd, sc, sd, n, 16, 0, 1, 0);
+    } else {
+        /* No alpha to blend with: the image on top is the answer. */
+        icetRaiseWarning(ICET_INVALID_VALUE,
+                         "%s: colour format 0x%X cannot be blended; keeping"
+                         " the image on top.", who, (unsigned)color_format);
+        if (srcOnTop && color_bytes > 0) {
+            memmove(dc, sc, (size_t)n*(size_t)color_bytes);
+        }
+    }
+    icetTimingBlendEnd();
+}
+
+#undef ICET_FLOAT_INTO
+
+/* ---- Sparse into full --------------------------------------------------- */
+
+void icetCompressedSubComposite(IceTImage destBuffer,
+                                IceTSizeType offset,
+                                const IceTSparseImage srcBuffer,
+                                int srcOnTop)
+{
+    static const char who[] = "icetCompressedSubComposite";
+    const IceTEnum mode = icetCurrentCompositeMode();
+    const IceTInt *header;
+    IceTEnum color_format;
+    IceTSizeType n, image_pixels, color_bytes, depth_bytes, done = 0;
+    IceTByte *color, *depth;
+    IceTByte dummy[4];
+    const IceTByte *runs, *runs_end;
+
+    if (!icetSparseImageUsable(srcBuffer, who)) return;
+    if (icetImageIsNull(destBuffer)) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);
+        return;
+    }
+    color_format = icetImageGetColorFormat(destBuffer);
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER
+        && icetImageGetDepthFormat(destBuffer) != ICET_IMAGE_DEPTH_FLOAT) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s: Z_BUFFER compositing needs a depth buffer.", who);
+        return;
+    }
+    if (!icetSparseFitsMode(srcBuffer, mode, color_format, who)) return;
+    header = icetSparseImageHeaderConst(srcBuffer);
+    n = header[ICET_IMAGE_WIDTH_INDEX]*header[ICET_IMAGE_HEIGHT_INDEX];
+    image_pixels = icetImageGetNumPixels(destBuffer);
+    if (offset < 0 || offset > image_pixels || n > image_pixels - offset) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: %d pixels at offset %d do not fit in %d.", who,
+                       (int)n, (int)offset, (int)image_pixels);
+        return;
+    }
+
+    color = dummy;
+    depth = dummy;
+    if (color_format != ICET_IMAGE_COLOR_NONE) {
+        color = (IceTByte *)icetImageGetColorVoid(destBuffer, &color_bytes);
+        if (color == NULL) return;              /* read-only image */
+        color += (size_t)offset*(size_t)color_bytes;
+    }
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        depth = (IceTByte *)icetImageGetDepthVoid(destBuffer, &depth_bytes);
+        if (depth == NULL) return;
+        depth += (size_t)offset*(size_t)depth_bytes;
+    }
+    runs = icetSparseImageRunsConst(srcBuffer);
+    runs_end = (const IceTByte *)header
+             + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
+
+    icetTimingBlendBegin();
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        switch (color_format) {
+          case ICET_IMAGE_COLOR_RGBA_UBYTE:
+            done = icetCompositeIntoZUByte(runs, runs_end, n, color, depth);
+            break;
+          case ICET_IMAGE_COLOR_RGBA_FLOAT:
+            done = icetCompositeIntoZFloat(runs, runs_end, n, color, depth);
+            break;
+          case ICET_IMAGE_COLOR_RGB_FLOAT:
+            done = icetCompositeIntoZRGBFloat(runs, runs_end, n, color,
+                                              depth);
+            break;
+          default:
+            done = icetCompositeIntoZDepthOnly(runs, runs_end, n, color,
+                                               depth);
+            break;
+        }
+    } else if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        done = srcOnTop
+             ? icetCompositeIntoOverUByte(runs, runs_end, n, color, depth)
+             : icetCompositeIntoUnderUByte(runs, runs_end, n, color, depth);
+    } else {
+        done = srcOnTop
+             ? icetCompositeIntoOverFloat(runs, runs_end, n, color, depth)
+             : icetCompositeIntoUnderFloat(runs, runs_end, n, color, depth);
+    }
+    icetTimingBlendEnd();
+    if (done < n) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: corrupt sparse image (runs end after %d of %d"
+                       " pixels).", who, (int)done, (int)n);
+    }
+}
+
+void icetCompressedComposite(IceTImage destBuffer,
+                             const IceTSparseImage srcBuffer,
+                             int srcOnTop)
+{
+    if (!icetSparseImageIsNull(srcBuffer) && !icetImageIsNull(destBuffer)
+        && icetSparseImageGetNumPixels(srcBuffer)
+               != icetImageGetNumPixels(destBuffer)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetCompressedComposite: images of %d and %d"
+                       " pixels.", (int)icetImageGetNumPixels(destBuffer),
+                       (int)icetSparseImageGetNumPixels(srcBuffer));
+        return;
+    }
+    icetCompressedSubComposite(destBuffer, 0, srcBuffer, srcOnTop);
+}
+
+/* ---- Sparse with sparse ------------------------------------------------- */
+
+void icetCompressedCompressedComposite(const IceTSparseImage front_buffer,
+                                       const IceTSparseImage back_buffer,
+                                       IceTSparseImage dest_buffer)
+{
+    static const char who[] = "icetCompressedCompressedComposite";
+    const IceTEnum mode = icetCurrentCompositeMode();
+    const IceTInt *fh, *bh;
+    IceTEnum color_format, depth_format;
+    IceTSizeType width, height, n, rec;
+    IceTSparseCursor front, back;
+    IceTByte *out, *end = NULL;
+
+    if (!icetSparseImageUsable(front_buffer, who)
+        || !icetSparseImageUsable(back_buffer, who)
+        || !icetSparseImageUsable(dest_buffer, who)) {
+        return;
+    }
+    if (icetSparseImageEqual(dest_buffer, front_buffer)
+        || icetSparseImageEqual(dest_buffer, back_buffer)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: the output must differ from both inputs.", who);
+        return;
+    }
+    fh = icetSparseImageHeaderConst(front_buffer);
+    bh = icetSparseImageHeaderConst(back_buffer);
+    color_format = (IceTEnum)fh[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    depth_format = (IceTEnum)fh[ICET_IMAGE_DEPTH_FORMAT_INDEX];
+    width = fh[ICET_IMAGE_WIDTH_INDEX];
+    height = fh[ICET_IMAGE_HEIGHT_INDEX];
+    n = width*height;
+    if (depth_format != (IceTEnum)bh[ICET_IMAGE_DEPTH_FORMAT_INDEX]) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: depth formats 0x%X and 0x%X differ.", who,
+                       (unsigned)depth_format,
+                       (unsigned)bh[ICET_IMAGE_DEPTH_FORMAT_INDEX]);
+        return;
+    }
+    if (!icetSparseFitsMode(back_buffer, mode, color_format, who)) return;
+    if (n != bh[ICET_IMAGE_WIDTH_INDEX]*bh[ICET_IMAGE_HEIGHT_INDEX]) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: images of %d and %d pixels.",
+                       who, (int)n,
+                       (int)(bh[ICET_IMAGE_WIDTH_INDEX]
+                             *bh[ICET_IMAGE_HEIGHT_INDEX]));
+        return;
+    }
+    rec = icetSparseRecordBytes(color_format, depth_format);
+    CursorInitClassic(&front, icetSparseImageRunsConst(front_buffer),
+                      (const IceTByte *)fh
+                          + fh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, rec);
+    CursorInitClassic(&back, icetSparseImageRunsConst(back_buffer),
+                      (const IceTByte *)bh
+                          + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, rec);
+    if (!icetSparseImagePrepareOutput(dest_buffer, color_format,
+                                      depth_format, width, height, who)) {
+        icetSparseImageMakeEmpty(dest_buffer);
+        return;
+    }
+    out = icetSparseImageRuns(dest_buffer);
+
+    icetTimingBlendBegin();
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        switch (color_format) {
+          case ICET_IMAGE_COLOR_RGBA_UBYTE:
+            end = icetCompositeSparseZUByte(&front, &back, n, out); break;
+          case ICET_IMAGE_COLOR_RGBA_FLOAT:
+            end = icetCompositeSparseZFloat(&front, &back, n, out); break;
+          case ICET_IMAGE_COLOR_RGB_FLOAT:
+            end = icetCompositeSparseZRGBFloat(&front, &back, n, out); break;
+          default:
+            end = icetCompositeSparseZDepthOnly(&front, &back, n, out); break;
+        }
+    } else if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        end = icetCompositeSparseBlendUByte(&front, &back, n, out);
+    } else {
+        end = icetCompositeSparseBlendFloat(&front, &back, n, out);
+    }
+    icetTimingBlendEnd();
+    if (end == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",
+                       who);
+        icetSparseImageMakeEmpty(dest_buffer);
+        return;
+    }
+    icetSparseImageSetUsedBytes(dest_buffer, end);
+}

@@ -1,0 +1,278 @@
+/* compress.c - active-pixel encoding: full images (or pixel ranges of
+ * them, or a region of one placed in a larger image) to sparse images.
+ *
+ * One instantiation of compress_body.h per colour format x mode, so that the
+ * activity test and the record layout are constants in every loop.
+ * Sparse records hold colour then depth in Z_BUFFER mode and colour only in
+ * BLEND mode (the sparse image's depth format is then DEPTH_NONE).
+ */
+
+#include "sparse_records.h"
+
+#include <IceTDevImage.h>
+#include <IceTDevTiming.h>
+
+/* ---- Instantiations ---------------------------------------------------- */
+
+#define ICETC_Z_ACTIVE(cp, dp) (icetLoadF32(dp) < 1.0f)
+
+#define ICETC_FUNCTION      icetCompressZUByte
+#define ICETC_COLOR_BYTES   4
+#define ICETC_DEPTH_BYTES   4
+#define ICETC_ACTIVE(cp, dp) ICETC_Z_ACTIVE(cp, dp)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION      icetCompressZFloat
+#define ICETC_COLOR_BYTES   16
+#define ICETC_DEPTH_BYTES   4
+#define ICETC_ACTIVE(cp, dp) ICETC_Z_ACTIVE(cp, dp)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION      icetCompressZRGBFloat
+#define ICETC_COLOR_BYTES   12
+#define ICETC_DEPTH_BYTES   4
+#define ICETC_ACTIVE(cp, dp) ICETC_Z_ACTIVE(cp, dp)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION      icetCompressZDepthOnly
+#define ICETC_COLOR_BYTES   0
+#define ICETC_DEPTH_BYTES   4
+#define ICETC_ACTIVE(cp, dp) ICETC_Z_ACTIVE(cp, dp)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION      icetCompressBlendUByte
+#define ICETC_COLOR_BYTES   4
+#define ICETC_DEPTH_BYTES   0
+#define ICETC_ACTIVE(cp, dp) ((cp)[3] != 0)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION      icetCompressBlendFloat
+#define ICETC_COLOR_BYTES   16
+#define ICETC_DEPTH_BYTES   0
+#define ICETC_ACTIVE(cp, dp) (icetLoadF32((cp) + 12) != 0.0f)
+#include "compress_body.h"
+
+#undef ICETC_Z_ACTIVE
+
+/* ---- Dispatch ----------------------------------------------------------- */
+
+/* Stands in for an absent colour or depth array so the bodies never do
+ * arithmetic on a null pointer. */
+static const IceTByte icet_no_pixels[4] = { 0, 0, 0, 0 };
+
+/* Writes the cleared image (one run of w*h inactive pixels) that an
+ * encoding which cannot be done leaves behind. */
+static void icetCompressLeaveCleared(IceTSparseImage out)
+{
+    IceTInt *header = icetSparseImageHeader(out);
+    IceTByte *runs = icetSparseImageRuns(out);
+    icetStoreU32(runs, (IceTUInt)(header[ICET_IMAGE_WIDTH_INDEX]
+                                  *header[ICET_IMAGE_HEIGHT_INDEX]));
+    icetStoreU32(runs + 4, 0);
+    icetSparseImageSetUsedBytes(out, runs + 8);
+}
+
+/* Encodes with walk (whose first, count and geometry the caller set) into
+ * out, which becomes an out_width x out_height sparse image. */
+static void icetCompressWalkImage(const IceTImage image,
+                                  IceTCompressWalk *walk,
+                                  IceTSizeType out_width,
+                                  IceTSizeType out_height,
+                                  IceTSparseImage out,
+                                  const char *who)
+{
+    const IceTEnum mode = icetCurrentCompositeMode();
+    const IceTEnum color_format = icetImageGetColorFormat(image);
+    const IceTEnum depth_format = icetImageGetDepthFormat(image);
+    const IceTEnum out_depth = mode == ICET_COMPOSITE_MODE_BLEND
+                             ? ICET_IMAGE_DEPTH_NONE : depth_format;
+    IceTSizeType pixel_size;
+    IceTByte *runs;
+    IceTByte *end = NULL;
+
+    if (!icetSparseImagePrepareOutput(out, color_format, out_depth,
+                                      out_width, out_height, who)) {
+        icetSparseImageMakeEmpty(out);
+        return;
+    }
+    runs = icetSparseImageRuns(out);
+
+    walk->color = icet_no_pixels;
+    walk->depth = icet_no_pixels;
+    if (color_format != ICET_IMAGE_COLOR_NONE) {
+        walk->color = (const IceTByte *)icetImageGetColorConstVoid(
+                                                        image, &pixel_size);
+    }
+    if (depth_format != ICET_IMAGE_DEPTH_NONE) {
+        walk->depth = (const IceTByte *)icetImageGetDepthConstVoid(
+                                                        image, &pixel_size);
+    }
+    if (walk->color == NULL || walk->depth == NULL) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "%s: image without pixels.",
+                       who);
+        icetCompressLeaveCleared(out);
+        return;
+    }
+
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        if (depth_format != ICET_IMAGE_DEPTH_FLOAT) {
+            icetRaiseError(ICET_INVALID_OPERATION,
+                           "%s: Z_BUFFER compositing needs a depth buffer.",
+                           who);
+            icetCompressLeaveCleared(out);
+            return;
+        }
+        switch (color_format) {
+          case ICET_IMAGE_COLOR_RGBA_UBYTE:
+            end = icetCompressZUByte(walk, runs); break;
+          case ICET_IMAGE_COLOR_RGBA_FLOAT:
+            end = icetCompressZFloat(walk, runs); break;
+          case ICET_IMAGE_COLOR_RGB_FLOAT:
+            end = icetCompressZRGBFloat(walk, runs); break;
+          default:
+            end = icetCompressZDepthOnly(walk, runs); break;
+        }
+    } else if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        switch (color_format) {
+          case ICET_IMAGE_COLOR_RGBA_UBYTE:
+            end = icetCompressBlendUByte(walk, runs); break;
+          case ICET_IMAGE_COLOR_RGBA_FLOAT:
+            end = icetCompressBlendFloat(walk, runs); break;
+          default:
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "%s: colour format 0x%X cannot be blended.", who,
+                           (unsigned)color_format);
+            icetCompressLeaveCleared(out);
+            return;
+        }
+    } else {
+        icetRaiseError(ICET_INVALID_ENUM, "%s: bad composite mode 0x%X.",
+                       who, (unsigned)mode);
+        icetCompressLeaveCleared(out);
+        return;
+    }
+    icetSparseImageSetUsedBytes(out, end);
+}
+
+static IceTBoolean icetImageUsable(const IceTImage image, const char *who)
+{
+    if (image.opaque_internals == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
+/* ---- Public ------------------------------------------------------------- */
+
+void icetCompressImage(const IceTImage image,
+                       IceTSparseImage compressed_image)
+{
+    IceTCompressWalk walk;
+    const IceTSizeType width = icetImageGetWidth(image);
+    const IceTSizeType height = icetImageGetHeight(image);
+    if (!icetImageUsable(image, "icetCompressImage")) {
+        icetSparseImageMakeEmpty(compressed_image);
+        return;
+    }
+    icetTimingCompressBegin();
+    walk.source_width = width;
+    walk.width = width;
+    walk.region[0] = 0;      walk.region[1] = 0;
+    walk.region[2] = width;  walk.region[3] = height;
+    walk.source_x = 0;       walk.source_y = 0;
+    walk.first = 0;
+    walk.count = width*height;
+    icetCompressWalkImage(image, &walk, width, height, compressed_image,
+                          "icetCompressImage");
+    icetTimingCompressEnd();
+}
+
+void icetCompressSubImage(const IceTImage image,
+                          IceTSizeType offset,
+                          IceTSizeType pixels,
+                          IceTSparseImage compressed_image)
+{
+    IceTCompressWalk walk;
+    const IceTSizeType width = icetImageGetWidth(image);
+    const IceTSizeType height = icetImageGetHeight(image);
+    const IceTSizeType num_pixels = width*height;
+    if (!icetImageUsable(image, "icetCompressSubImage")) {
+        icetSparseImageMakeEmpty(compressed_image);
+        return;
+    }
+    if (offset < 0 || pixels < 0 || offset > num_pixels
+        || pixels > num_pixels - offset) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetCompressSubImage: pixels [%d, %d+%d) are not in"
+                       " an image of %d.", (int)offset, (int)offset,
+                       (int)pixels, (int)num_pixels);
+        icetSparseImageMakeEmpty(compressed_image);
+        return;
+    }
+    icetTimingCompressBegin();
+    walk.source_width = width;
+    walk.width = width;
+    walk.region[0] = 0;      walk.region[1] = 0;
+    walk.region[2] = width;  walk.region[3] = height;
+    walk.source_x = 0;       walk.source_y = 0;
+    walk.first = offset;
+    walk.count = pixels;
+    icetCompressWalkImage(image, &walk, pixels, 1, compressed_image,
+                          "icetCompressSubImage");
+    icetTimingCompressEnd();
+}
+
+void icetCompressImageRegion(const IceTImage source_image,
+                             IceTInt *source_viewport,
+                             IceTInt *target_viewport,
+                             IceTSizeType width,
+                             IceTSizeType height,
+                             IceTSparseImage compressed_image)
+{
+    static const char who[] = "icetCompressImageRegion";
+    IceTCompressWalk walk;
+    const IceTSizeType src_width = icetImageGetWidth(source_image);
+    const IceTSizeType src_height = icetImageGetHeight(source_image);
+    const IceTInt *sv = source_viewport;
+    const IceTInt *tv = target_viewport;
+    if (!icetImageUsable(source_image, who)) {
+        icetSparseImageMakeEmpty(compressed_image);
+        return;
+    }
+    if (sv == NULL || tv == NULL || width < 0 || height < 0
+        || (IceTInt64)width*height > 0x7FFFFFFF) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: bad viewports or size.", who);
+        icetSparseImageMakeEmpty(compressed_image);
+        return;
+    }
+    /* Both rectangles the same size, inside their images (in 64 bits:
+     * x + w of caller data may overflow). */
+    if (sv[2] != tv[2] || sv[3] != tv[3] || sv[2] < 0 || sv[3] < 0
+        || sv[0] < 0 || sv[1] < 0 || tv[0] < 0 || tv[1] < 0
+        || (IceTInt64)sv[0] + sv[2] > src_width
+        || (IceTInt64)sv[1] + sv[3] > src_height
+        || (IceTInt64)tv[0] + tv[2] > width
+        || (IceTInt64)tv[1] + tv[3] > height) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: viewports (%d,%d %dx%d) of a %dx%d image and"
+                       " (%d,%d %dx%d) of %dx%d do not match.", who,
+                       (int)sv[0], (int)sv[1], (int)sv[2], (int)sv[3],
+                       (int)src_width, (int)src_height,
+                       (int)tv[0], (int)tv[1], (int)tv[2], (int)tv[3],
+                       (int)width, (int)height);
+        icetSparseImageMakeEmpty(compressed_image);
+        return;
+    }
+    icetTimingCompressBegin();
+    walk.source_width = src_width;
+    walk.width = width;
+    walk.region[0] = tv[0];  walk.region[1] = tv[1];
+    walk.region[2] = tv[2];  walk.region[3] = tv[3];
+    walk.source_x = sv[0];   walk.source_y = sv[1];
+    walk.first = 0;
+    walk.count = width*height;
+    icetCompressWalkImage(source_image, &walk, width, height,
+                          compressed_image, who);
+    icetTimingCompressEnd();
+}

@@ -1,0 +1,196 @@
+/* sparse_records.h - small helpers shared by the sparse image bodies
+ * (compress, decompress, split, composite).  Private to the core.
+ *
+ * Sparse data is a byte stream: run headers and pixel records follow each
+ * other without padding (layered records are not multiples of 4 bytes), so
+ * every multi-byte value goes through memcpy.  For classic images the
+ * compiler turns each of these into one aligned load or store.
+ */
+
+#ifndef ICET_SPARSE_RECORDS_H
+#define ICET_SPARSE_RECORDS_H
+
+#include "image_layout.h"
+
+#include <IceTDevDiagnostics.h>
+#include <IceTDevState.h>
+
+#include <string.h>
+
+/* Bytes of the two counts every run header starts with. */
+#define ICET_RUN_COUNTS_BYTES ((IceTSizeType)(2*sizeof(IceTRunLengthType)))
+
+static inline IceTUInt icetLoadU32(const IceTByte *p)
+{
+    IceTRunLengthType v;
+    memcpy(&v, p, sizeof(v));
+    return v;
+}
+static inline void icetStoreU32(IceTByte *p, IceTUInt v)
+{
+    IceTRunLengthType w = (IceTRunLengthType)v;
+    memcpy(p, &w, sizeof(w));
+}
+static inline IceTFloat icetLoadF32(const IceTByte *p)
+{
+    IceTFloat v;
+    memcpy(&v, p, sizeof(v));
+    return v;
+}
+static inline void icetStoreF32(IceTByte *p, IceTFloat v)
+{
+    memcpy(p, &v, sizeof(v));
+}
+
+/* First byte of the runs of a sparse image. */
+static inline IceTByte *icetSparseImageRuns(IceTSparseImage image)
+{
+    return (IceTByte *)image.opaque_internals + ICET_IMAGE_HEADER_BYTES;
+}
+static inline const IceTByte *icetSparseImageRunsConst(
+                                                const IceTSparseImage image)
+{
+    return (const IceTByte *)image.opaque_internals + ICET_IMAGE_HEADER_BYTES;
+}
+
+static inline IceTEnum icetCurrentCompositeMode(void)
+{
+    IceTEnum mode;
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
+    return mode;
+}
+
+/* Bytes of one classic record: colour, then depth in Z_BUFFER mode.  The
+ * sparse image's own depth format already says whether depth is stored. */
+static inline IceTSizeType icetSparseRecordBytes(IceTEnum color_format,
+                                                 IceTEnum depth_format)
+{
+    return icetColorFormatBytes(color_format)
+         + icetDepthFormatBytes(depth_format);
+}
+
+/* A sparse image made by IceT (magic number, not layered).  Raises
+ * ICET_INVALID_VALUE naming `who` otherwise. */
+static inline IceTBoolean icetSparseImageUsable(const IceTSparseImage image,
+                                                const char *who)
+{
+    const IceTInt *header = icetSparseImageHeaderConst(image);
+    if (header == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: null sparse image.", who);
+        return ICET_FALSE;
+    }
+    if (header[ICET_IMAGE_MAGIC_NUM_INDEX] != ICET_SPARSE_IMAGE_MAGIC_NUM) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: not a (classic) sparse image, magic 0x%X.", who,
+                       (unsigned)header[ICET_IMAGE_MAGIC_NUM_INDEX]);
+        return ICET_FALSE;
+    }
+    if (header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] < ICET_IMAGE_HEADER_BYTES
+        || !icetColorFormatValid((IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX])
+        || !icetDepthFormatValid((IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX])
+        || header[ICET_IMAGE_WIDTH_INDEX] < 0
+        || header[ICET_IMAGE_HEIGHT_INDEX] < 0
+        || (IceTInt64)header[ICET_IMAGE_WIDTH_INDEX]
+               *header[ICET_IMAGE_HEIGHT_INDEX] > 0x7FFFFFFF) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image header.",
+                       who);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
+/* Upper bound of the bytes a classic sparse image of n pixels with records
+ * of rec bytes needs (same formula as icetSparseImageBufferSizeType), in 64
+ * bits so that it cannot overflow. */
+static inline IceTInt64 icetSparseBoundBytes(IceTSizeType rec, IceTInt64 n)
+{
+    IceTInt64 bound = ICET_IMAGE_HEADER_BYTES + ICET_RUN_COUNTS_BYTES + n*rec;
+    if (rec < ICET_RUN_COUNTS_BYTES) {
+        bound += (ICET_RUN_COUNTS_BYTES - rec)*((n + 1)/2);
+    }
+    return bound;
+}
+
+/* Makes out ready to receive width x height pixels of the given formats:
+ * checks that they fit in its buffer and writes the header (used size
+ * left for the writer).  The buffer's capacity is known only through its
+ * creation pixel count in the formats it currently carries; when the new
+ * formats need more bytes a pixel, that count is lowered to what still
+ * fits, so that a later call can never be fooled into overrunning it. */
+static inline IceTBoolean icetSparseImagePrepareOutput(IceTSparseImage out,
+                                                       IceTEnum color_format,
+                                                       IceTEnum depth_format,
+                                                       IceTSizeType width,
+                                                       IceTSizeType height,
+                                                       const char *who)
+{
+    IceTInt *header;
+    IceTInt64 num_pixels = (IceTInt64)width*height;
+    IceTInt max_pixels;
+    if (!icetSparseImageUsable(out, who)) return ICET_FALSE;
+    header = icetSparseImageHeader(out);
+    max_pixels = header[ICET_IMAGE_MAX_NUM_PIXELS_INDEX];
+    if (width < 0 || height < 0 || num_pixels > max_pixels) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: %dx%d pixels do not fit a sparse image made for"
+                       " %d.", who, (int)width, (int)height, (int)max_pixels);
+        return ICET_FALSE;
+    }
+    if ((IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX] != color_format
+        || (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX] != depth_format) {
+        IceTSizeType old_rec = icetSparseRecordBytes(
+            (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX],
+            (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]);
+        IceTSizeType new_rec = icetSparseRecordBytes(color_format,
+                                                     depth_format);
+        IceTInt64 capacity = icetSparseBoundBytes(old_rec, max_pixels);
+        if (icetSparseBoundBytes(new_rec, max_pixels) > capacity) {
+            /* Per pixel the bound grows by at most max(rec, 8) bytes. */
+            IceTInt64 per_pixel = new_rec > ICET_RUN_COUNTS_BYTES
+                                ? new_rec : ICET_RUN_COUNTS_BYTES;
+            IceTInt64 fit = (capacity - ICET_IMAGE_HEADER_BYTES
+                             - 2*ICET_RUN_COUNTS_BYTES)/per_pixel;
+            if (fit < 0) fit = 0;
+            while (fit > 0 && icetSparseBoundBytes(new_rec, fit) > capacity) {
+                fit--;
+            }
+            if (num_pixels > fit) {
+                icetRaiseError(ICET_INVALID_VALUE,
+                               "%s: sparse image buffer too small for %d"
+                               " pixels of these formats.", who,
+                               (int)num_pixels);
+                return ICET_FALSE;
+            }
+            header[ICET_IMAGE_MAX_NUM_PIXELS_INDEX] = (IceTInt)fit;
+        }
+        header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
+        header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)depth_format;
+    }
+    header[ICET_IMAGE_WIDTH_INDEX] = width;
+    header[ICET_IMAGE_HEIGHT_INDEX] = height;
+    return ICET_TRUE;
+}
+
+static inline void icetSparseImageSetUsedBytes(IceTSparseImage image,
+                                               const IceTByte *end)
+{
+    IceTInt *header = icetSparseImageHeader(image);
+    header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] =
+        (IceTInt)(end - (const IceTByte *)header);
+}
+
+/* Leaves image as a valid sparse image of 0 x 0 pixels (no runs) after an
+ * error, so that nothing downstream reads stale runs. */
+static inline void icetSparseImageMakeEmpty(IceTSparseImage image)
+{
+    IceTInt *header = icetSparseImageHeader(image);
+    if (header == NULL
+        || header[ICET_IMAGE_MAGIC_NUM_INDEX] != ICET_SPARSE_IMAGE_MAGIC_NUM) {
+        return;
+    }
+    header[ICET_IMAGE_WIDTH_INDEX] = 0;
+    header[ICET_IMAGE_HEIGHT_INDEX] = 0;
+    header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] = ICET_IMAGE_HEADER_BYTES;
+}
+
+#endif /* ICET_SPARSE_RECORDS_H */

@@ -1,0 +1,377 @@
+/* sparse_split.c - copying pixel ranges of sparse images, splitting them
+ * into parts for the strategies, and interlacing (reordering blocks so that
+ * every later part holds a fair share of the active pixels).
+ *
+ * All of it works on the runs directly (split_body.h): no decoding, whole
+ * runs skipped by arithmetic, record stretches moved by memmove.
+ */
+
+#include "sparse_records.h"
+
+#include <IceTDevImage.h>
+#include <IceTDevTiming.h>
+
+#define ICETS_NAME(x) x##Classic
+#include "split_body.h"
+
+/* ---- Helpers ------------------------------------------------------------ */
+
+typedef struct {
+    const IceTByte *runs;
+    const IceTByte *end;
+    IceTSizeType num_pixels;
+    IceTSizeType record_bytes;
+    IceTEnum color_format;
+    IceTEnum depth_format;
+    IceTSizeType width, height;
+    IceTSizeType used_bytes;
+} IceTSparseInput;
+
+/* Captures what the walk needs before an in-place output rewrites the
+ * header. */
+static void icetSparseInputInit(IceTSparseInput *in, const IceTSparseImage image)
+{
+    const IceTInt *header = icetSparseImageHeaderConst(image);
+    in->runs = icetSparseImageRunsConst(image);
+    in->used_bytes = header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
+    in->end = (const IceTByte *)header + in->used_bytes;
+    in->width = header[ICET_IMAGE_WIDTH_INDEX];
+    in->height = header[ICET_IMAGE_HEIGHT_INDEX];
+    in->num_pixels = in->width*in->height;
+    in->color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    in->depth_format = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
+    in->record_bytes = icetSparseRecordBytes(in->color_format,
+                                             in->depth_format);
+}
+
+static void icetSparseCorrupt(const char *who)
+{
+    icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.", who);
+}
+
+/* Appends the n pixels at the cursor to an output that was prepared for
+ * them; on corrupt input the output is left empty. */
+static IceTBoolean icetSparseCopyRange(IceTSparseCursor *cursor,
+                                       IceTSizeType n,
+                                       IceTSparseImage out,
+                                       const char *who)
+{
+    IceTSparseWriter writer;
+    WriterBeginClassic(&writer, icetSparseImageRuns(out));
+    if (!CopyClassic(cursor, n, &writer)) {
+        icetSparseCorrupt(who);
+        icetSparseImageMakeEmpty(out);
+        return ICET_FALSE;
+    }
+    icetSparseImageSetUsedBytes(out, WriterEndClassic(&writer));
+    return ICET_TRUE;
+}
+
+/* ---- Copy pixels -------------------------------------------------------- */
+
+void icetSparseImageCopyPixels(const IceTSparseImage in_image,
+                               IceTSizeType in_offset,
+                               IceTSizeType num_pixels,
+                               IceTSparseImage out_image)
+{
+    static const char who[] = "icetSparseImageCopyPixels";
+    IceTSparseInput in;
+    IceTSparseCursor cursor;
+
+    if (!icetSparseImageUsable(in_image, who)
+        || !icetSparseImageUsable(out_image, who)) {
+        return;
+    }
+    icetSparseInputInit(&in, in_image);
+    if (in_offset < 0 || num_pixels < 0 || in_offset > in.num_pixels
+        || num_pixels > in.num_pixels - in_offset) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: pixels [%d, %d+%d) are not in an image of %d.",
+                       who, (int)in_offset, (int)in_offset, (int)num_pixels,
+                       (int)in.num_pixels);
+        icetSparseImageMakeEmpty(out_image);
+        return;
+    }
+
+    if (in_offset == 0 && num_pixels == in.num_pixels) {
+        /* The whole image: its bytes are already the answer. */
+        if (icetSparseImageEqual(in_image, out_image)) return;
+        if ((IceTInt64)in.used_bytes
+                > icetSparseBoundBytes(in.record_bytes, in.num_pixels)) {
+            icetSparseCorrupt(who);
+            icetSparseImageMakeEmpty(out_image);
+            return;
+        }
+        if (!icetSparseImagePrepareOutput(out_image, in.color_format,
+                                          in.depth_format, in.width,
+                                          in.height, who)) {
+            icetSparseImageMakeEmpty(out_image);
+            return;
+        }
+        memcpy(icetSparseImageRuns(out_image), in.runs,
+               (size_t)(in.used_bytes - ICET_IMAGE_HEADER_BYTES));
+        icetSparseImageSetUsedBytes(out_image,
+            icetSparseImageRuns(out_image)
+            + (in.used_bytes - ICET_IMAGE_HEADER_BYTES));
+        return;
+    }
+
+    if (!icetSparseImagePrepareOutput(out_image, in.color_format,
+                                      in.depth_format, num_pixels, 1, who)) {
+        icetSparseImageMakeEmpty(out_image);
+        return;
+    }
+    CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
+                      in.record_bytes);
+    if (!SkipClassic(&cursor, in_offset)) {
+        icetSparseCorrupt(who);
+        icetSparseImageMakeEmpty(out_image);
+        return;
+    }
+    icetSparseCopyRange(&cursor, num_pixels, out_image, who);
+}
+
+/* ---- Split -------------------------------------------------------------- */
+
+IceTSizeType icetSparseImageSplitPartitionNumPixels(
+                                        IceTSizeType input_num_pixels,
+                                        IceTInt num_partitions,
+                                        IceTInt eventual_num_partitions)
+{
+    if (num_partitions <= 0) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Bad number of partitions %d.", (int)num_partitions);
+        return 0;
+    }
+    return input_num_pixels/num_partitions
+         + eventual_num_partitions/num_partitions;
+}
+
+void icetSparseImageSplit(const IceTSparseImage in_image,
+                          IceTSizeType in_image_offset,
+                          IceTInt num_partitions,
+                          IceTInt eventual_num_partitions,
+                          IceTSparseImage *out_images,
+                          IceTSizeType *offsets)
+{
+    static const char who[] = "icetSparseImageSplit";
+    IceTSparseInput in;
+    IceTSparseCursor cursor;
+    IceTSizeType sub_parts, per_sub_part, remainder, start, i;
+    IceTSizeType first_size = 0;
+    IceTBoolean in_place;
+
+    if (num_partitions < 2 || eventual_num_partitions < num_partitions
+        || eventual_num_partitions % num_partitions != 0) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: cannot split in %d parts for %d eventual parts"
+                       " (need 2 or more parts dividing the eventual"
+                       " count).", who, (int)num_partitions,
+                       (int)eventual_num_partitions);
+        return;
+    }
+    if (out_images == NULL || offsets == NULL
+        || !icetSparseImageUsable(in_image, who)) {
+        if (out_images == NULL || offsets == NULL) {
+            icetRaiseError(ICET_INVALID_VALUE, "%s: no output arrays.", who);
+        }
+        return;
+    }
+    for (i = 0; i < num_partitions; i++) {
+        if (!icetSparseImageUsable(out_images[i], who)) return;
+        if (i > 0 && icetSparseImageEqual(out_images[i], in_image)) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "%s: only the first output may be the input.",
+                           who);
+            return;
+        }
+    }
+    icetSparseInputInit(&in, in_image);
+    in_place = icetSparseImageEqual(out_images[0], in_image);
+
+    /* Each part is sub_parts eventual parts; the remainder pixels go one
+     * per eventual part, front to back. */
+    sub_parts = eventual_num_partitions/num_partitions;
+    per_sub_part = in.num_pixels/eventual_num_partitions;
+    remainder = in.num_pixels%eventual_num_partitions;
+
+    CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
+                      in.record_bytes);
+    start = 0;
+    for (i = 0; i < num_partitions; i++) {
+        IceTSizeType extra = remainder < sub_parts ? remainder : sub_parts;
+        IceTSizeType size = per_sub_part*sub_parts + extra;
+        remainder -= extra;
+        offsets[i] = in_image_offset + start;
+        if (i == 0) {
+            first_size = size;
+        }
+        if (i == 0 && in_place) {
+            /* Written last, over its own input: skip it for now. */
+            if (!SkipClassic(&cursor, size)) {
+                icetSparseCorrupt(who);
+                return;
+            }
+        } else {
+            if (!icetSparseImagePrepareOutput(out_images[i], in.color_format,
+                                              in.depth_format, size, 1,
+                                              who)) {
+                icetSparseImageMakeEmpty(out_images[i]);
+                return;
+            }
+            if (!icetSparseCopyRange(&cursor, size, out_images[i], who)) {
+                return;
+            }
+        }
+        start += size;
+    }
+
+    if (in_place) {
+        CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
+                          in.record_bytes);
+        if (icetSparseImagePrepareOutput(out_images[0], in.color_format,
+                                         in.depth_format, first_size, 1,
+                                         who)) {
+            icetSparseCopyRange(&cursor, first_size, out_images[0], who);
+        }
+    }
+}
+
+/* ---- Interlace ---------------------------------------------------------- */
+
+/* Interlaced index of the block at original position o: the bit reversal of
+ * o over ceil(log2 e) bits when that is a block, else o.  It is its own
+ * inverse. */
+static IceTSizeType icetInterlaceIndex(IceTSizeType o, IceTSizeType e)
+{
+    IceTUInt bits = 0, reversed = 0, b;
+    while (((IceTInt64)1 << bits) < e) bits++;
+    for (b = 0; b < bits; b++) {
+        if ((IceTUInt)o & (1u << b)) reversed |= 1u << (bits - 1 - b);
+    }
+    return (IceTSizeType)reversed < e ? (IceTSizeType)reversed : o;
+}
+
+static IceTSizeType icetInterlaceBlockSize(IceTSizeType o, IceTSizeType e,
+                                           IceTSizeType n)
+{
+    return n/e + (icetInterlaceIndex(o, e) < n%e ? 1 : 0);
+}
+
+IceTSizeType icetGetInterlaceOffset(IceTInt partition_index,
+                                    IceTInt eventual_num_partitions,
+                                    IceTSizeType original_image_size)
+{
+    IceTSizeType original, o, offset = 0;
+    if (eventual_num_partitions < 1 || partition_index < 0
+        || partition_index >= eventual_num_partitions
+        || original_image_size < 0) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetGetInterlaceOffset: part %d of %d is not valid.",
+                       (int)partition_index, (int)eventual_num_partitions);
+        return 0;
+    }
+    if (eventual_num_partitions < 2) return 0;
+    original = icetInterlaceIndex(partition_index, eventual_num_partitions);
+    for (o = 0; o < original; o++) {
+        offset += icetInterlaceBlockSize(o, eventual_num_partitions,
+                                         original_image_size);
+    }
+    return offset;
+}
+
+/* Where a block starts in the input: enough to resume a cursor there. */
+typedef struct {
+    const IceTByte *pos;
+    IceTSizeType inactive_left;
+    IceTSizeType active_left;
+} IceTInterlaceMark;
+
+void icetSparseImageInterlace(const IceTSparseImage in_image,
+                              IceTInt eventual_num_partitions,
+                              IceTEnum scratch_state_buffer,
+                              IceTSparseImage out_image)
+{
+    static const char who[] = "icetSparseImageInterlace";
+    const IceTSizeType e = eventual_num_partitions;
+    IceTSparseInput in;
+    IceTSparseCursor cursor;
+    IceTSparseWriter writer;
+    IceTInterlaceMark *marks;
+    IceTSizeType o, k;
+
+    if (eventual_num_partitions < 2) {
+        icetSparseImageCopyPixels(in_image, 0,
+                                  icetSparseImageGetNumPixels(in_image),
+                                  out_image);
+        return;
+    }
+    if (!icetSparseImageUsable(in_image, who)
+        || !icetSparseImageUsable(out_image, who)) {
+        return;
+    }
+    if (icetSparseImageEqual(in_image, out_image)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: input and output must differ.", who);
+        return;
+    }
+    if ((IceTInt64)e*(IceTInt64)(sizeof(void *) + 2*sizeof(IceTSizeType))
+            > 0x7FFFFFFF) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: %d parts are too many.", who,
+                       (int)e);
+        return;
+    }
+    icetSparseInputInit(&in, in_image);
+    if (!icetSparseImagePrepareOutput(out_image, in.color_format,
+                                      in.depth_format, in.width, in.height,
+                                      who)) {
+        icetSparseImageMakeEmpty(out_image);
+        return;
+    }
+    /* The scratch holds one mark per block; the state buffer is sized as
+     * documented (pointer + 2 sizes each) and marks are no larger. */
+    marks = (IceTInterlaceMark *)icetGetStateBuffer(
+        scratch_state_buffer,
+        e*(IceTSizeType)(sizeof(void *) + 2*sizeof(IceTSizeType)));
+    if (marks == NULL) {
+        icetSparseImageMakeEmpty(out_image);
+        return;
+    }
+
+    icetTimingInterlaceBegin();
+    /* Pass 1: find where every original block starts. */
+    CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
+                      in.record_bytes);
+    for (o = 0; o < e; o++) {
+        marks[o].pos = cursor.pos;
+        marks[o].inactive_left = cursor.inactive_left;
+        marks[o].active_left = cursor.active_left;
+        if (!SkipClassic(&cursor, icetInterlaceBlockSize(o, e,
+                                                         in.num_pixels))) {
+            icetSparseCorrupt(who);
+            icetSparseImageMakeEmpty(out_image);
+            icetTimingInterlaceEnd();
+            return;
+        }
+    }
+    /* Pass 2: append the blocks in interlaced order.  Pass 1 validated
+     * every run these copies will read. */
+    WriterBeginClassic(&writer, icetSparseImageRuns(out_image));
+    for (k = 0; k < e; k++) {
+        o = icetInterlaceIndex(k, e);
+        CursorInitClassic(&cursor, marks[o].pos, in.end, in.num_pixels,
+                          in.record_bytes);
+        cursor.inactive_left = marks[o].inactive_left;
+        cursor.active_left = marks[o].active_left;
+        if (!CopyClassic(&cursor, icetInterlaceBlockSize(o, e,
+                                                         in.num_pixels),
+                         &writer)) {
+            icetSparseCorrupt(who);
+            icetSparseImageMakeEmpty(out_image);
+            icetTimingInterlaceEnd();
+            return;
+        }
+    }
+    icetSparseImageSetUsedBytes(out_image, WriterEndClassic(&writer));
+    icetTimingInterlaceEnd();
+}

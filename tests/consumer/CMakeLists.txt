@@ -1,0 +1,24 @@
+# tests/consumer - installs this build into a scratch prefix, then
+# configures, builds and runs tests/consumer/app against it (and against
+# the build tree) under mpiexec.  See run_consumer.cmake.
+
+icet_test_mpiexec(consumer_mpiexec 2)
+string(REPLACE ";" "|" consumer_mpiexec "${consumer_mpiexec}")
+string(REPLACE ";" "|" consumer_flags "${ICET_SANITIZE_FLAGS}")
+add_test(NAME consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DICET_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DAPP_DIR=${CMAKE_CURRENT_SOURCE_DIR}/app
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DC_COMPILER=${CMAKE_C_COMPILER}
+    -DBUILD_TYPE=$<CONFIG>
+    -DSANITIZE_FLAGS=${consumer_flags}
+    -DMPIEXEC=${consumer_mpiexec}
+    -DOBJDUMP=${CMAKE_OBJDUMP}
+    -DSHARED=${BUILD_SHARED_LIBS}
+    -DUSE_MPI=${ICET_USE_MPI}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(consumer PROPERTIES
+  LABELS consumer TIMEOUT 300 PROCESSORS 2
+  PASS_REGULAR_EXPRESSION "consumer test: ok")

@@ -1,0 +1,315 @@
+/* reference.c - reference images, compositing and format conversion in
+ * double precision.  Deliberately plain: one pixel at a time, no tricks,
+ * nothing shared with the library. */
+
+#include "reference.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int ref_image_init(ref_image *img, int width, int height)
+{
+    size_t n, i;
+    img->width = 0;
+    img->height = 0;
+    img->color = NULL;
+    img->depth = NULL;
+    if (width < 0 || height < 0) {
+        return 0;
+    }
+    n = (size_t)width * (size_t)height;
+    /* +1 so a 0-pixel image still owns valid (unused) memory */
+    img->color = (double *)calloc(4 * n + 1, sizeof(double));
+    img->depth = (double *)malloc((n + 1) * sizeof(double));
+    if (!img->color || !img->depth) {
+        ref_image_free(img);
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        img->depth[i] = 1.0;
+    }
+    img->width = width;
+    img->height = height;
+    return 1;
+}
+
+void ref_image_free(ref_image *img)
+{
+    free(img->color);
+    free(img->depth);
+    img->color = NULL;
+    img->depth = NULL;
+    img->width = img->height = 0;
+}
+
+int ref_image_copy(ref_image *dest, const ref_image *src)
+{
+    size_t n = (size_t)ref_num_pixels(src);
+    if (!ref_image_init(dest, src->width, src->height)) {
+        return 0;
+    }
+    memcpy(dest->color, src->color, 4 * n * sizeof(double));
+    memcpy(dest->depth, src->depth, n * sizeof(double));
+    return 1;
+}
+
+/* ---- compositing ---- */
+
+void ref_over(const double front[4], const double back[4], double out[4])
+{
+    double t = 1.0 - front[3];
+    double r = front[0] + back[0] * t;
+    double g = front[1] + back[1] * t;
+    double b = front[2] + back[2] * t;
+    double a = front[3] + back[3] * t;
+    out[0] = r;
+    out[1] = g;
+    out[2] = b;
+    out[3] = a;
+}
+
+void ref_z_composite(const ref_image *a, const ref_image *b, ref_image *out)
+{
+    int p, n = ref_num_pixels(a);
+    for (p = 0; p < n; p++) {
+        const ref_image *win = b->depth[p] < a->depth[p] ? b : a;
+        double c[4], d = win->depth[p];
+        memcpy(c, win->color + 4 * p, sizeof(c));
+        memcpy(out->color + 4 * p, c, sizeof(c));
+        out->depth[p] = d;
+    }
+}
+
+void ref_blend_composite(const ref_image *front, const ref_image *back,
+                         ref_image *out)
+{
+    int p, n = ref_num_pixels(front);
+    for (p = 0; p < n; p++) {
+        ref_over(front->color + 4 * p, back->color + 4 * p,
+                 out->color + 4 * p);
+    }
+}
+
+void ref_blend_ordered(const ref_image *images, const int *order, int n,
+                       ref_image *out)
+{
+    int p, k, np = ref_num_pixels(out);
+    for (p = 0; p < np; p++) {
+        double acc[4] = {0.0, 0.0, 0.0, 0.0};
+        /* back to front: acc = image over acc */
+        for (k = n - 1; k >= 0; k--) {
+            ref_over(images[order[k]].color + 4 * p, acc, acc);
+        }
+        memcpy(out->color + 4 * p, acc, sizeof(acc));
+        out->depth[p] = 1.0;
+    }
+}
+
+void ref_z_ordered(const ref_image *images, const int *order, int n,
+                   ref_image *out)
+{
+    int p, k, np = ref_num_pixels(out);
+    for (p = 0; p < np; p++) {
+        int best = -1;
+        for (k = 0; k < n; k++) {
+            const ref_image *img = &images[order[k]];
+            if (best < 0 || img->depth[p] < images[best].depth[p]) {
+                best = order[k];
+            }
+        }
+        if (best < 0) {
+            out->depth[p] = 1.0;
+            memset(out->color + 4 * p, 0, 4 * sizeof(double));
+        } else {
+            out->depth[p] = images[best].depth[p];
+            memcpy(out->color + 4 * p, images[best].color + 4 * p,
+                   4 * sizeof(double));
+        }
+    }
+}
+
+void ref_correct_background(ref_image *img, const double bg[4])
+{
+    int p, n = ref_num_pixels(img);
+    for (p = 0; p < n; p++) {
+        ref_over(img->color + 4 * p, bg, img->color + 4 * p);
+    }
+}
+
+void ref_fill_empty(ref_image *img, const double bg[4])
+{
+    int p, n = ref_num_pixels(img);
+    for (p = 0; p < n; p++) {
+        if (img->depth[p] >= 1.0) {
+            memcpy(img->color + 4 * p, bg, 4 * sizeof(double));
+            img->depth[p] = 1.0;
+        }
+    }
+}
+
+/* ---- conversion ---- */
+
+size_t ref_color_bytes(IceTEnum color_format)
+{
+    if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) return 4;
+    if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) return 16;
+    if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) return 12;
+    return 0;
+}
+
+size_t ref_depth_bytes(IceTEnum depth_format)
+{
+    return depth_format == ICET_IMAGE_DEPTH_FLOAT ? 4 : 0;
+}
+
+unsigned char ref_to_ubyte(double v)
+{
+    double s = floor(v * 255.0 + 0.5);
+    if (!(s > 0.0)) {   /* also catches NaN */
+        return 0;
+    }
+    if (s > 255.0) {
+        return 255;
+    }
+    return (unsigned char)s;
+}
+
+void ref_image_export(const ref_image *img, IceTEnum color_format,
+                      IceTEnum depth_format, void *color_out,
+                      float *depth_out)
+{
+    int p, c, n = ref_num_pixels(img);
+    for (p = 0; p < n && color_out; p++) {
+        const double *src = img->color + 4 * p;
+        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+            unsigned char *dst = (unsigned char *)color_out + 4 * p;
+            for (c = 0; c < 4; c++) dst[c] = ref_to_ubyte(src[c]);
+        } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+            float f[4];
+            for (c = 0; c < 4; c++) f[c] = (float)src[c];
+            memcpy((unsigned char *)color_out + 16 * (size_t)p, f, 16);
+        } else if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) {
+            float f[3];
+            for (c = 0; c < 3; c++) f[c] = (float)src[c];
+            memcpy((unsigned char *)color_out + 12 * (size_t)p, f, 12);
+        }
+    }
+    if (depth_out && depth_format == ICET_IMAGE_DEPTH_FLOAT) {
+        for (p = 0; p < n; p++) {
+            depth_out[p] = (float)img->depth[p];
+        }
+    }
+}
+
+void ref_image_import(ref_image *img, IceTEnum color_format,
+                      IceTEnum depth_format, const void *color,
+                      const float *depth)
+{
+    int p, c, n = ref_num_pixels(img);
+    for (p = 0; p < n && color; p++) {
+        double *dst = img->color + 4 * p;
+        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+            const unsigned char *src = (const unsigned char *)color + 4 * p;
+            for (c = 0; c < 4; c++) dst[c] = src[c] / 255.0;
+        } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+            float f[4];
+            memcpy(f, (const unsigned char *)color + 16 * (size_t)p, 16);
+            for (c = 0; c < 4; c++) dst[c] = f[c];
+        } else if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) {
+            float f[3];
+            memcpy(f, (const unsigned char *)color + 12 * (size_t)p, 12);
+            for (c = 0; c < 3; c++) dst[c] = f[c];
+            dst[3] = 1.0;
+        } else {
+            for (c = 0; c < 4; c++) dst[c] = 0.0;
+        }
+    }
+    for (p = 0; p < n && depth; p++) {
+        img->depth[p] = depth_format == ICET_IMAGE_DEPTH_FLOAT
+                      ? (double)depth[p] : 1.0;
+    }
+}
+
+double ref_max_color_diff(const ref_image *a, const ref_image *b)
+{
+    int i, n = 4 * ref_num_pixels(a);
+    double m = 0.0;
+    for (i = 0; i < n; i++) {
+        double d = fabs(a->color[i] - b->color[i]);
+        if (d != d) return INFINITY;
+        if (d > m) m = d;
+    }
+    return m;
+}
+
+double ref_max_depth_diff(const ref_image *a, const ref_image *b)
+{
+    int i, n = ref_num_pixels(a);
+    double m = 0.0;
+    for (i = 0; i < n; i++) {
+        double d = fabs(a->depth[i] - b->depth[i]);
+        if (d != d) return INFINITY;
+        if (d > m) m = d;
+    }
+    return m;
+}
+
+/* ---- layered pixels ---- */
+
+typedef struct {
+    const unsigned char *color;
+    double depth;
+} ref_frag;
+
+/* nearest first; equal depths by colour bytes */
+static int frag_before(const ref_frag *x, const ref_frag *y, size_t bytes)
+{
+    if (x->depth != y->depth) {
+        return x->depth < y->depth;
+    }
+    return memcmp(x->color, y->color, bytes) < 0;
+}
+
+void ref_blend_fragments(IceTEnum color_format, const void *colors,
+                         const float *depths, int n, const double bg[4],
+                         double out[4])
+{
+    size_t bytes = ref_color_bytes(color_format);
+    ref_frag local[64], *f = local;
+    double acc[4];
+    int i, j;
+
+    memcpy(acc, bg, sizeof(acc));
+    if (n > 64) {
+        f = (ref_frag *)malloc((size_t)n * sizeof(ref_frag));
+        if (!f) {
+            memcpy(out, acc, sizeof(acc));
+            return;
+        }
+    }
+    /* insertion sort: plain and stable */
+    for (i = 0; i < n; i++) {
+        ref_frag x;
+        x.color = (const unsigned char *)colors + (size_t)i * bytes;
+        x.depth = depths[i];
+        for (j = i; j > 0 && frag_before(&x, &f[j - 1], bytes); j--) {
+            f[j] = f[j - 1];
+        }
+        f[j] = x;
+    }
+    for (i = n - 1; i >= 0; i--) {
+        ref_image one;
+        double c[4];
+        one.width = one.height = 1;
+        one.color = c;
+        one.depth = NULL;
+        ref_image_import(&one, color_format, ICET_IMAGE_DEPTH_NONE,
+                         f[i].color, NULL);
+        ref_over(c, acc, acc);
+    }
+    memcpy(out, acc, sizeof(acc));
+    if (f != local) {
+        free(f);
+    }
+}
