@@ -1,0 +1,383 @@
+/* common.c - moving, cutting and compositing sparse images for the
+ * single-image strategies, and collecting their pieces on one rank.
+ *
+ * Images travel as sized messages (icetCommSendSized / RecvSized): the
+ * receiver bounds every message by the largest image it expects, so a rank
+ * that passed a wrong-sized image makes an error, not an overrun.
+ */
+
+#include "common.h"
+
+#include <IceT.h>
+#include <IceTDevCommunication.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevImage.h>
+#include <IceTDevState.h>
+#include <IceTDevTiming.h>
+
+#include <stddef.h>
+
+/* ---- A running composite --------------------------------------------- */
+
+void icetChainInit(IceTCompositeChain *chain,
+                   IceTEnum pa,
+                   IceTEnum pb,
+                   IceTSparseImage start)
+{
+    chain->pnames[0] = pa;
+    chain->pnames[1] = pb;
+    chain->last = -1;
+    chain->image = start;
+}
+
+static void chainComposite(IceTCompositeChain *chain,
+                           IceTSparseImage front,
+                           IceTSparseImage back)
+{
+    int next = (chain->last == 0) ? 1 : 0;
+    IceTSparseImage dest = icetGetStateBufferSparseImage(
+        chain->pnames[next],
+        icetSparseImageGetWidth(front),
+        icetSparseImageGetHeight(front));
+    if (icetSparseImageIsNull(dest)) return;
+    icetCompressedCompressedComposite(front, back, dest);
+    chain->last = next;
+    chain->image = dest;
+}
+
+void icetChainAddFront(IceTCompositeChain *chain, IceTSparseImage front)
+{
+    chainComposite(chain, front, chain->image);
+}
+
+void icetChainAddBack(IceTCompositeChain *chain, IceTSparseImage back)
+{
+    chainComposite(chain, chain->image, back);
+}
+
+/* ---- Moving images ---------------------------------------------------- */
+
+void icetStrategySendImage(IceTSparseImage image, int rank, int tag)
+{
+    IceTVoid *buffer;
+    IceTSizeType size;
+    icetSparseImagePackageForSend(image, &buffer, &size);
+    icetCommSendSized(buffer, size, rank, tag);
+}
+
+/* Turns received bytes into an image with like's dimensions, or a cleared
+ * one (after an error) if they are not such an image. */
+static IceTSparseImage unpackReceived(IceTEnum pname,
+                                      IceTVoid *buffer,
+                                      IceTSizeType num_bytes,
+                                      IceTSparseImage like,
+                                      int rank)
+{
+    IceTSizeType width = icetSparseImageGetWidth(like);
+    IceTSizeType height = icetSparseImageGetHeight(like);
+    IceTSparseImage image = icetSparseImageNull();
+
+    if (buffer != NULL) {
+        image = icetSparseImageUnpackageFromReceive(buffer);
+    }
+    if (icetSparseImageIsNull(image)) {
+        /* Unpackage or the receive already raised the error. */
+        return icetGetStateBufferSparseImage(pname, width, height);
+    }
+    if (   icetSparseImageGetWidth(image) != width
+        || icetSparseImageGetHeight(image) != height
+        || icetSparseImageGetCompressedBufferSize(image) > num_bytes) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Image from rank %d is %dx%d, expected %dx%d"
+                       " (do all ranks pass images of the same size?)",
+                       rank,
+                       (int)icetSparseImageGetWidth(image),
+                       (int)icetSparseImageGetHeight(image),
+                       (int)width, (int)height);
+        return icetGetStateBufferSparseImage(pname, width, height);
+    }
+    return image;
+}
+
+IceTSparseImage icetStrategyRecvImage(IceTEnum pname,
+                                      IceTSparseImage like,
+                                      int rank,
+                                      int tag)
+{
+    IceTSizeType max_bytes = icetSparseImageBufferSize(
+        icetSparseImageGetWidth(like), icetSparseImageGetHeight(like));
+    IceTSizeType num_bytes = 0;
+    IceTVoid *buffer = icetCommRecvSized(pname, rank, tag,
+                                         max_bytes, &num_bytes);
+    return unpackReceived(pname, buffer, num_bytes, like, rank);
+}
+
+IceTSparseImage icetStrategySendRecvImage(IceTSparseImage send_image,
+                                          int dest_rank,
+                                          IceTEnum recv_pname,
+                                          IceTSparseImage like,
+                                          int src_rank,
+                                          int tag)
+{
+    IceTVoid *send_buffer;
+    IceTSizeType send_size;
+    IceTSizeType max_bytes = icetSparseImageBufferSize(
+        icetSparseImageGetWidth(like), icetSparseImageGetHeight(like));
+    IceTSizeType num_bytes = 0;
+    IceTVoid *buffer;
+
+    icetSparseImagePackageForSend(send_image, &send_buffer, &send_size);
+    buffer = icetCommSendrecvSized(send_buffer, send_size, dest_rank, tag,
+                                   recv_pname, src_rank, tag,
+                                   max_bytes, &num_bytes);
+    return unpackReceived(recv_pname, buffer, num_bytes, like, src_rank);
+}
+
+/* ---- Splitting -------------------------------------------------------- */
+
+IceTBoolean icetStrategySplit(IceTSparseImage image,
+                              IceTSizeType offset,
+                              IceTInt num_parts,
+                              IceTInt eventual_parts,
+                              IceTSparseImage **parts,
+                              IceTSizeType **offsets)
+{
+    IceTSizeType part_pixels;
+    IceTSizeType slot_bytes;
+    IceTByte *slots;
+    IceTInt i;
+
+    *parts = icetGetStateBuffer(ICET_SI_PART_HANDLES_BUF,
+                    (IceTSizeType)(num_parts*sizeof(IceTSparseImage)));
+    *offsets = icetGetStateBuffer(ICET_SI_PART_OFFSETS_BUF,
+                    (IceTSizeType)(num_parts*sizeof(IceTSizeType)));
+    if (*parts == NULL || *offsets == NULL) return ICET_FALSE;
+    if (num_parts < 2) {
+        (*parts)[0] = image;
+        (*offsets)[0] = offset;
+        return ICET_TRUE;
+    }
+
+    /* All parts in one buffer: their count has no bound (radix-k may use
+     * a prime group size). Slots are 8-byte aligned for the headers. */
+    part_pixels = icetSparseImageSplitPartitionNumPixels(
+        icetSparseImageGetNumPixels(image), num_parts, eventual_parts);
+    slot_bytes = icetSparseImageBufferSize(part_pixels, 1);
+    slot_bytes = (IceTSizeType)((slot_bytes + 7) & ~7);
+    if (slot_bytes <= 0 || slot_bytes > 0x7FFFFFFF/num_parts) {
+        icetRaiseError(ICET_OUT_OF_MEMORY,
+                       "%d image parts of %d pixels do not fit a buffer",
+                       (int)num_parts, (int)part_pixels);
+        return ICET_FALSE;
+    }
+    slots = icetGetStateBuffer(ICET_SI_PARTS_BUF, slot_bytes*num_parts);
+    if (slots == NULL) return ICET_FALSE;
+    for (i = 0; i < num_parts; i++) {
+        (*parts)[i] = icetSparseImageAssignBuffer(slots + i*slot_bytes,
+                                                  part_pixels, 1);
+    }
+    icetSparseImageSplit(image, offset, num_parts, eventual_parts,
+                         *parts, *offsets);
+    return ICET_TRUE;
+}
+
+void icetStrategyExchangeParts(IceTCompositeChain *chain,
+                               const IceTInt *ranks,
+                               IceTInt k,
+                               IceTInt my_index,
+                               IceTInt eventual_parts,
+                               int tag,
+                               IceTSizeType *offset)
+{
+    IceTSparseImage *parts;
+    IceTSizeType *offsets;
+    IceTSparseImage own;
+    IceTCompositeChain behind;
+    IceTBoolean have_behind = ICET_FALSE;
+    IceTInt step;
+
+    if (!icetStrategySplit(chain->image, *offset, k, eventual_parts,
+                           &parts, &offsets)) {
+        /* Out of memory (already raised): still trade, with empty images,
+         * so that the partners do not wait forever. */
+        for (step = 1; step < k; step++) {
+            icetStrategySendRecvImage(icetStrategyEmptyPiece(),
+                ranks[(my_index + step) % k], ICET_SI_RECEIVE_BUF_A,
+                chain->image, ranks[(my_index + k - step) % k], tag);
+        }
+        return;
+    }
+    own = parts[my_index];
+    *offset = offsets[my_index];
+    chain->image = own;
+
+    /* Step s trades with the members s places ahead and behind, a
+     * pairing that never deadlocks.  The images in front arrive nearest
+     * first and are added to the front of the chain; the ones behind
+     * arrive farthest first and build their own chain, added at the end.
+     * Consecutive receives alternate buffers: an image waits in its
+     * buffer for at most one further receive. */
+    for (step = 1; step < k; step++) {
+        IceTInt to = (my_index + step) % k;
+        IceTInt from = (my_index + k - step) % k;
+        IceTEnum pname = (step % 2) ? ICET_SI_RECEIVE_BUF_A
+                                    : ICET_SI_RECEIVE_BUF_B;
+        IceTSparseImage received = icetStrategySendRecvImage(
+            parts[to], ranks[to], pname, own, ranks[from], tag);
+        if (from < my_index) {
+            icetChainAddFront(chain, received);
+        } else if (!have_behind) {
+            icetChainInit(&behind, ICET_SI_BEHIND_BUF_A,
+                          ICET_SI_BEHIND_BUF_B, received);
+            have_behind = ICET_TRUE;
+        } else {
+            icetChainAddFront(&behind, received);
+        }
+    }
+    if (have_behind) {
+        icetChainAddBack(chain, behind.image);
+    }
+}
+
+/* ---- Results ---------------------------------------------------------- */
+
+IceTSparseImage icetStrategyEmptyPiece(void)
+{
+    return icetGetStateBufferSparseImage(ICET_SI_EMPTY_BUF, 0, 0);
+}
+
+IceTSparseImage icetStrategyClearedImage(IceTSizeType width,
+                                         IceTSizeType height)
+{
+    return icetGetStateBufferSparseImage(ICET_SI_EMPTY_BUF, width, height);
+}
+
+IceTSparseImage icetStrategyMaybeInterlace(IceTSparseImage image,
+                                           IceTInt eventual_parts,
+                                           IceTBoolean *interlaced)
+{
+    IceTSparseImage out;
+    *interlaced = ICET_FALSE;
+    if (eventual_parts < 2 || !icetIsEnabled(ICET_INTERLACE_IMAGES)) {
+        return image;
+    }
+    out = icetGetStateBufferSparseImage(ICET_SI_INTERLACED_BUF,
+                                        icetSparseImageGetWidth(image),
+                                        icetSparseImageGetHeight(image));
+    if (icetSparseImageIsNull(out)) return image;
+    icetSparseImageInterlace(image, eventual_parts,
+                             ICET_SI_INTERLACE_SCRATCH_BUF, out);
+    *interlaced = ICET_TRUE;
+    return out;
+}
+
+IceTInt icetStrategyMagicK(void)
+{
+    IceTInt magic_k = 0;
+    icetGetIntegerv(ICET_MAGIC_K, &magic_k);
+    /* Groups of one would never finish; treat nonsense as the smallest. */
+    return magic_k < 2 ? 2 : magic_k;
+}
+
+IceTInt icetStrategyMaxSplit(void)
+{
+    IceTInt max_split = 0;
+    icetGetIntegerv(ICET_MAX_IMAGE_SPLIT, &max_split);
+    /* 0 and 1 both mean "never split". */
+    return max_split < 1 ? 1 : max_split;
+}
+
+IceTInt icetStrategyBitReverse(IceTInt value, IceTInt num_bits)
+{
+    IceTInt result = 0;
+    IceTInt bit;
+    for (bit = 0; bit < num_bits; bit++) {
+        result = (result << 1) | ((value >> bit) & 1);
+    }
+    return result;
+}
+
+/* ---- Collecting ------------------------------------------------------- */
+
+/* The collect timer covers the messages only: decompressing runs the
+ * compress timer, and phase timers do not nest. */
+void icetSingleImageCollect(const IceTInt *compose_group,
+                            IceTInt group_size,
+                            IceTInt image_dest,
+                            const IceTSparseImage piece,
+                            IceTSizeType piece_offset,
+                            IceTImage result_image)
+{
+    IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
+    IceTSizeType num_pixels = icetSparseImageGetNumPixels(piece);
+    IceTSizeType total, covered = 0;
+    IceTInt member;
+
+    if (me < 0 || image_dest < 0 || image_dest >= group_size) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Bad collect: member %d, destination %d of %d",
+                       (int)me, (int)image_dest, (int)group_size);
+        return;
+    }
+
+    if (me != image_dest) {
+        /* Where the piece goes, then (if not empty) the piece. */
+        IceTInt header[2];
+        header[0] = piece_offset;
+        header[1] = num_pixels;
+        icetTimingCollectBegin();
+        icetCommSend(header, 2, ICET_INT, compose_group[image_dest],
+                     ICET_COLLECT_TAG);
+        if (num_pixels > 0) {
+            icetStrategySendImage(piece, compose_group[image_dest],
+                                  ICET_COLLECT_TAG + 1);
+        }
+        icetTimingCollectEnd();
+        return;
+    }
+
+    total = icetImageGetNumPixels(result_image);
+    for (member = 0; member < group_size; member++) {
+        IceTSparseImage image = piece;
+        IceTSizeType offset = piece_offset;
+        IceTSizeType count = num_pixels;
+        if (member != me) {
+            IceTInt header[2] = { 0, 0 };
+            IceTVoid *buffer = NULL;
+            icetTimingCollectBegin();
+            icetCommRecv(header, 2, ICET_INT, compose_group[member],
+                         ICET_COLLECT_TAG);
+            offset = header[0];
+            count = header[1];
+            if (count > 0) {
+                /* Bounded by the whole image, so a bad header cannot
+                 * make us allocate more than the image needs. */
+                buffer = icetCommRecvSized(
+                    ICET_STRATEGY_COMMON_BUF_0, compose_group[member],
+                    ICET_COLLECT_TAG + 1,
+                    icetSparseImageBufferSize(total, 1), NULL);
+            }
+            icetTimingCollectEnd();
+            if (buffer == NULL) continue;
+            image = icetSparseImageUnpackageFromReceive(buffer);
+            if (icetSparseImageIsNull(image)) continue;
+        }
+        if (count <= 0) continue;
+        if (   icetSparseImageGetNumPixels(image) != count
+            || offset < 0 || offset > total - count) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "Piece of %d pixels at %d from member %d does"
+                           " not fit an image of %d pixels",
+                           (int)icetSparseImageGetNumPixels(image),
+                           (int)offset, (int)member, (int)total);
+            continue;
+        }
+        icetDecompressSubImage(image, offset, result_image);
+        covered += count;
+    }
+    if (covered != total) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL,
+                       "Collected pieces cover %d of %d pixels",
+                       (int)covered, (int)total);
+    }
+}
