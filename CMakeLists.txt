@@ -64,15 +64,14 @@ configure_file(src/include/IceTConfig.h.in
   ${PROJECT_BINARY_DIR}/src/include/IceTConfig.h @ONLY)
 
 # ---- Compiler settings ------------------------------------------------------
-if(NOT DEFINED LIBRARY_OUTPUT_PATH)
-  set(LIBRARY_OUTPUT_PATH ${PROJECT_BINARY_DIR}/lib CACHE PATH
-    "Single output directory for all libraries.")
+# <build>/lib and <build>/bin unless the user or a parent project chose;
+# normal variables, so a parent's own targets stay where it puts them.
+if(NOT LIBRARY_OUTPUT_PATH)
+  set(LIBRARY_OUTPUT_PATH ${PROJECT_BINARY_DIR}/lib)
 endif()
-if(NOT DEFINED EXECUTABLE_OUTPUT_PATH)
-  set(EXECUTABLE_OUTPUT_PATH ${PROJECT_BINARY_DIR}/bin CACHE PATH
-    "Single output directory for all executables.")
+if(NOT EXECUTABLE_OUTPUT_PATH)
+  set(EXECUTABLE_OUTPUT_PATH ${PROJECT_BINARY_DIR}/bin)
 endif()
-mark_as_advanced(LIBRARY_OUTPUT_PATH EXECUTABLE_OUTPUT_PATH)
 
 # DEBUG turns on the library's internal consistency checks.
 add_compile_definitions($<$<CONFIG:Debug>:DEBUG>)
@@ -129,13 +128,20 @@ set_target_properties(${ICET_LIBRARY_TARGETS} PROPERTIES
 include(CTest)
 if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
   add_subdirectory(tests)
-  include(IceTTestCommand)     # ICET_TEST_MPIEXEC for the directories below
+  include(IceTTestCommand)     # icet_test_mpiexec() for the directories below
   add_subdirectory(tests/conformance)
   add_subdirectory(tests/consumer)
 endif()
 
-# The main job (a picture from 4 ranks); needs MPI and libpng.
-if(ICET_USE_MPI)
+# The main job (a picture from 4 ranks); needs MPI and libpng.  Not part of
+# IceT as a subproject of another project.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(icet_top_level ON)
+else()
+  set(icet_top_level OFF)
+endif()
+option(ICET_BUILD_MAINJOB "Build the main job (tests/mainjob)" ${icet_top_level})
+if(ICET_USE_MPI AND ICET_BUILD_MAINJOB)
   add_subdirectory(tests/mainjob)
 endif()
 

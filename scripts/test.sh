@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # test.sh - installs what a fresh Debian machine lacks, then builds and runs
-# the whole test suite twice: a plain build (gcc) and an AddressSanitizer +
-# UndefinedBehaviorSanitizer build (clang).  Warnings are errors in both.
+# the whole test suite twice: a plain optimised build (gcc, RelWithDebInfo)
+# and an AddressSanitizer + UndefinedBehaviorSanitizer build (clang, Debug).
+# Warnings are errors in both.
 # Exits non-zero if either build or either suite fails.
 #
 #   scripts/test.sh                 build dirs: build/plain, build/sanitize
@@ -22,14 +23,14 @@ jobs=${ICET_JOBS:-$(nproc 2>/dev/null || echo 2)}
 summaries=()
 status=0
 
-# suite NAME CC [cmake args...]
+# suite NAME CC BUILD_TYPE [cmake args...]
 suite() {
-  local name=$1 cc=$2
-  shift 2
+  local name=$1 cc=$2 type=$3
+  shift 3
   local dir=$build_root/$name log=$build_root/$name-ctest.log
-  echo "==== $name build ($cc) in $dir"
+  echo "==== $name build ($cc, $type) in $dir"
   mkdir -p "$dir"
-  if ! cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE=Debug \
+  if ! cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE="$type" \
          -DCMAKE_C_COMPILER="$cc" -DICET_WARNINGS_AS_ERRORS=ON "$@" \
      || ! cmake --build "$dir" -j "$jobs"; then
     summaries+=("$name: BUILD FAILED")
@@ -37,7 +38,7 @@ suite() {
     return
   fi
   echo "==== $name tests"
-  (cd "$dir" && ctest --output-on-failure -j "$jobs") 2>&1 | tee "$log"
+  (cd "$dir" && ctest --output-on-failure --no-tests=error -j "$jobs") 2>&1 | tee "$log"
   local rc=${PIPESTATUS[0]}
   local summary
   summary=$(grep -E "tests passed|No tests were found" "$log" | tail -n 1)
@@ -47,8 +48,10 @@ suite() {
   fi
 }
 
-suite plain "${ICET_PLAIN_CC:-gcc}"
-suite sanitize "${ICET_SANITIZE_CC:-clang}" -DICET_SANITIZE=ON
+# Optimised code (and the warnings only the optimiser finds) in the plain
+# build; DEBUG's internal checks in the sanitized one.
+suite plain "${ICET_PLAIN_CC:-gcc}" RelWithDebInfo
+suite sanitize "${ICET_SANITIZE_CC:-clang}" Debug -DICET_SANITIZE=ON
 
 echo "==== summary"
 for s in "${summaries[@]}"; do

@@ -64,8 +64,8 @@ static const th_test_entry *find_test(const char *name)
         }
     }
     for (t = g_tests; t->name; t++) {
-        if (strcmp(t->name, name) == 0 ||
-            (strncmp(t->name, "t_", 2) == 0 && strcmp(t->name + 2, name) == 0)) {
+        /* "foo" finds t_foo too */
+        if (strcmp(t->name, name) == 0 || strcmp(t->name + 2, name) == 0) {
             return t;
         }
     }
@@ -171,6 +171,10 @@ int main(int argc, char **argv)
         }
     }
 
+    /* Let every rank's messages out first, so the closing line is last in
+     * the usual case (mpiexec forwards output asynchronously). */
+    fflush(stdout);
+    MPI_Barrier(MPI_COMM_WORLD);
     if (rank == 0) {
         printf("%d passed, %d failed\n", passed, failed);
         fflush(stdout);

@@ -288,7 +288,7 @@ int th_rng_range(th_rng *rng, int lo, int hi)
     span = (unsigned long long)((long long)hi - (long long)lo) + 1u;
     /* span <= 2^32, so the product fits in 64 bits */
     return (int)((long long)lo +
-                 (long long)(((unsigned long long)th_rng_u32(rng) * span) >> 32));
+                 (long long)((th_rng_u32(rng) * span) >> 32));
 }
 
 /* ---- driver hooks ---- */

@@ -78,7 +78,19 @@ void ref_image_import(ref_image *img, IceTEnum color_format,
 double ref_max_color_diff(const ref_image *a, const ref_image *b);
 double ref_max_depth_diff(const ref_image *a, const ref_image *b);
 
-/* ---- sparse encodings (semantics.md §10 and §11.2) -------------------- */
+/* ---- sparse encodings ---------------------------------------------------
+ *
+ * Both start with the 28-byte header of seven native IceTInt fields: magic
+ * (0x004D6000 classic, 0x004D6001 layered), colour format, depth format,
+ * width, height, pixel capacity, bytes used (header included).  Then runs,
+ * native endian, unaligned:
+ *   classic: u32 inactive, u32 active, active records (colour, then depth)
+ *   layered: u32 inactive, u32 active, u32 fragments, then per active
+ *            pixel an IceTLayerCount n and n fragments (colour, float depth)
+ * The encoders loop "run header, maximal inactive stretch, maximal active
+ * stretch" until all pixels are consumed: a 0-pixel image has no run, an
+ * all-empty one a single (n, 0[, 0]) run, and an image ending in active
+ * pixels no trailing run. */
 
 /* Bound of icetSparseImageBufferSizeType for a record of this size. */
 long long ref_sparse_bound(size_t record_bytes, long long num_pixels);
@@ -128,6 +140,28 @@ size_t ref_encode_sparse_layered(IceTEnum color_format, int width,
                                  const void *color, const float *depth,
                                  void *out, size_t out_size);
 
+/* A decoded sparse layered image: per pixel its fragment count and the
+ * index of its first fragment in color/depth (fragments stored in stream
+ * order, so a pixel's fragments are consecutive). */
+typedef struct {
+    IceTEnum color_format;
+    int width, height, max_pixels, byte_size;
+    int num_runs, num_fragments;
+    int *counts;             /* width*height */
+    int *first;              /* width*height */
+    unsigned char *color;    /* num_fragments * colour bytes */
+    float *depth;            /* num_fragments */
+} ref_sparse_layered;
+
+/* Parses a §11.2 stream strictly (magic 0x004D6001, depth FLOAT, runs
+ * covering width*height pixels, a run's fragment total equal to the sum of
+ * its counts whenever it has active pixels, bytes used == field 6 <=
+ * buf_size).  Returns 1 and fills `out` (free with
+ * ref_sparse_layered_free), or 0 and a reason. */
+int ref_decode_sparse_layered(const void *buf, size_t buf_size,
+                              ref_sparse_layered *out, const char **why);
+void ref_sparse_layered_free(ref_sparse_layered *s);
+
 /* ---- layered pixels ---------------------------------------------------- */
 
 /* Blends n fragments (raw colour of color_format, float depth) of one
@@ -141,7 +175,7 @@ void ref_blend_fragments(IceTEnum color_format, const void *colors,
 /* ---- random images ------------------------------------------------------ */
 
 typedef struct {
-    IceTEnum mode;          /* what "empty" means: Z_BUFFER depth 1, BLEND alpha 0 */
+    IceTEnum mode;          /* empty: Z_BUFFER depth 1, BLEND alpha 0 */
     IceTEnum color_format;  /* values are exact in this format */
     IceTEnum depth_format;  /* DEPTH_NONE: depth stays 1 (BLEND only) */
     double density;         /* fraction of active pixels, 0..1 */

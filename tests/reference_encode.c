@@ -12,7 +12,10 @@
 #define REF_SPARSE_LAYERED_MAGIC 0x004D6001
 
 static void put_int(unsigned char *at, IceTInt v) { memcpy(at, &v, 4); }
-static void put_u32(unsigned char *at, IceTUnsignedInt32 v) { memcpy(at, &v, 4); }
+static void put_u32(unsigned char *at, IceTUnsignedInt32 v)
+{
+    memcpy(at, &v, 4);
+}
 static IceTInt get_int(const unsigned char *at)
 {
     IceTInt v;
@@ -126,6 +129,10 @@ static int fail(const char **why, const char *reason)
     return 0;
 }
 
+/* Inside the decoders: free what was allocated, give the reason. */
+#define REJECT(msg) \
+    do { ref_sparse_free(out); return fail(why, msg); } while (0)
+
 int ref_decode_sparse(const void *buf, size_t buf_size, ref_sparse *out,
                       const char **why)
 {
@@ -134,7 +141,8 @@ int ref_decode_sparse(const void *buf, size_t buf_size, ref_sparse *out,
     long long n, p = 0;
 
     memset(out, 0, sizeof(*out));
-    if (!b || buf_size < REF_HEADER_BYTES) return fail(why, "buffer smaller than a header");
+    if (!b || buf_size < REF_HEADER_BYTES)
+        return fail(why, "buffer smaller than a header");
     if (get_int(b) != REF_SPARSE_MAGIC) return fail(why, "bad magic number");
     out->color_format = (IceTEnum)get_int(b + 4);
     out->depth_format = (IceTEnum)get_int(b + 8);
@@ -144,22 +152,24 @@ int ref_decode_sparse(const void *buf, size_t buf_size, ref_sparse *out,
     out->byte_size = get_int(b + 24);
     cb = ref_color_bytes(out->color_format);
     db = ref_depth_bytes(out->depth_format);
-    if (cb == 0 && out->color_format != ICET_IMAGE_COLOR_NONE) return fail(why, "bad colour format");
-    if (db == 0 && out->depth_format != ICET_IMAGE_DEPTH_NONE) return fail(why, "bad depth format");
+    if (cb == 0 && out->color_format != ICET_IMAGE_COLOR_NONE)
+        return fail(why, "bad colour format");
+    if (db == 0 && out->depth_format != ICET_IMAGE_DEPTH_NONE)
+        return fail(why, "bad depth format");
     if (out->width < 0 || out->height < 0) return fail(why, "negative size");
     if (out->byte_size < REF_HEADER_BYTES || (size_t)out->byte_size > buf_size)
         return fail(why, "bytes-used field outside [28, buffer size]");
     size = (size_t)out->byte_size;
     rec = cb + db;
     n = (long long)out->width * out->height;
-    if ((long long)(rec * 2 + 8) * n > 1ll << 40) return fail(why, "absurd size");
+    if ((long long)(rec * 2 + 8) * n > 1ll << 40)
+        return fail(why, "absurd size");
 
     out->active = (unsigned char *)calloc((size_t)n + 1, 1);
     out->color = (unsigned char *)calloc((size_t)n * cb + 1, 1);
     out->depth = db ? (float *)malloc(((size_t)n + 1) * sizeof(float)) : NULL;
     if (!out->active || !out->color || (db && !out->depth)) {
-        ref_sparse_free(out);
-        return fail(why, "out of memory");
+        REJECT("out of memory");
     }
     for (p = 0; db && p < n; p++) out->depth[p] = 1.0f;
     p = 0;
@@ -167,14 +177,16 @@ int ref_decode_sparse(const void *buf, size_t buf_size, ref_sparse *out,
     /* Trailing zero-length runs are legal, so read until the bytes end. */
     while (pos < size) {
         long long inactive, active, k;
-        if (pos + 8 > size) { ref_sparse_free(out); return fail(why, "truncated run header"); }
+        if (pos + 8 > size) REJECT("truncated run header");
         inactive = get_u32(b + pos);
         active = get_u32(b + pos + 4);
         pos += 8;
         out->num_runs++;
-        if (p + inactive + active > n) { ref_sparse_free(out); return fail(why, "runs cover more than width*height pixels"); }
+        if (p + inactive + active > n)
+            REJECT("runs cover more than width*height pixels");
         p += inactive;
-        if ((long long)(size - pos) < active * (long long)rec) { ref_sparse_free(out); return fail(why, "truncated pixel records"); }
+        if ((long long)(size - pos) < active * (long long)rec)
+            REJECT("truncated pixel records");
         for (k = 0; k < active; k++, p++) {
             out->active[p] = 1;
             memcpy(out->color + (size_t)p * cb, b + pos, cb);
@@ -182,7 +194,7 @@ int ref_decode_sparse(const void *buf, size_t buf_size, ref_sparse *out,
             pos += rec;
         }
     }
-    if (p != n) { ref_sparse_free(out); return fail(why, "runs cover fewer than width*height pixels"); }
+    if (p != n) REJECT("runs cover fewer than width*height pixels");
     return 1;
 }
 
@@ -278,4 +290,94 @@ size_t ref_encode_sparse_layered(IceTEnum color_format, int width,
     put_header(o, REF_SPARSE_LAYERED_MAGIC, color_format,
                ICET_IMAGE_DEPTH_FLOAT, width, height, max_pixels, pos);
     return pos;
+}
+
+void ref_sparse_layered_free(ref_sparse_layered *s)
+{
+    free(s->counts);
+    free(s->first);
+    free(s->color);
+    free(s->depth);
+    s->counts = s->first = NULL;
+    s->color = NULL;
+    s->depth = NULL;
+}
+
+#define REJECT_LAYERED(msg) \
+    do { ref_sparse_layered_free(out); return fail(why, msg); } while (0)
+
+int ref_decode_sparse_layered(const void *buf, size_t buf_size,
+                              ref_sparse_layered *out, const char **why)
+{
+    const unsigned char *b = (const unsigned char *)buf;
+    size_t cb, frag, cnt = sizeof(IceTLayerCount), pos = REF_HEADER_BYTES;
+    size_t size, max_frags;
+    long long n, p = 0;
+
+    memset(out, 0, sizeof(*out));
+    if (!b || buf_size < REF_HEADER_BYTES)
+        return fail(why, "buffer smaller than a header");
+    if (get_int(b) != REF_SPARSE_LAYERED_MAGIC)
+        return fail(why, "bad magic number");
+    out->color_format = (IceTEnum)get_int(b + 4);
+    out->width = get_int(b + 12);
+    out->height = get_int(b + 16);
+    out->max_pixels = get_int(b + 20);
+    out->byte_size = get_int(b + 24);
+    cb = ref_color_bytes(out->color_format);
+    if (cb == 0 && out->color_format != ICET_IMAGE_COLOR_NONE)
+        return fail(why, "bad colour format");
+    if ((IceTEnum)get_int(b + 8) != ICET_IMAGE_DEPTH_FLOAT)
+        return fail(why, "depth format is not FLOAT");
+    if (out->width < 0 || out->height < 0) return fail(why, "negative size");
+    if (out->byte_size < REF_HEADER_BYTES || (size_t)out->byte_size > buf_size)
+        return fail(why, "bytes-used field outside [28, buffer size]");
+    size = (size_t)out->byte_size;
+    frag = cb + 4;
+    n = (long long)out->width * out->height;
+    if (n > (1ll << 31)) return fail(why, "absurd size");
+    max_frags = size / frag + 1;   /* no stream holds more fragments */
+
+    out->counts = (int *)calloc((size_t)n + 1, sizeof(int));
+    out->first = (int *)calloc((size_t)n + 1, sizeof(int));
+    out->color = (unsigned char *)malloc(max_frags * cb + 1);
+    out->depth = (float *)malloc(max_frags * sizeof(float));
+    if (!out->counts || !out->first || !out->color || !out->depth)
+        REJECT_LAYERED("out of memory");
+
+    while (pos < size) {
+        long long inactive, active, frags, sum = 0, k;
+        if (pos + 12 > size) REJECT_LAYERED("truncated run header");
+        inactive = get_u32(b + pos);
+        active = get_u32(b + pos + 4);
+        frags = get_u32(b + pos + 8);
+        pos += 12;
+        out->num_runs++;
+        if (p + inactive + active > n)
+            REJECT_LAYERED("runs cover more than width*height pixels");
+        for (k = 0; k < inactive; k++, p++) out->first[p] = out->num_fragments;
+        for (k = 0; k < active; k++, p++) {
+            IceTLayerCount c;
+            long long l, count;
+            if (pos + cnt > size) REJECT_LAYERED("truncated fragment count");
+            memcpy(&c, b + pos, cnt);
+            pos += cnt;
+            count = (long long)c;
+            if (count < 0 || (long long)(size - pos) < count * (long long)frag)
+                REJECT_LAYERED("truncated fragments");
+            out->counts[p] = (int)count;
+            out->first[p] = out->num_fragments;
+            for (l = 0; l < count; l++) {
+                size_t f = (size_t)out->num_fragments++;
+                memcpy(out->color + f * cb, b + pos, cb);
+                memcpy(out->depth + f, b + pos + cb, 4);
+                pos += frag;
+            }
+            sum += count;
+        }
+        if (active > 0 && sum != frags)
+            REJECT_LAYERED("run fragment total differs from its counts");
+    }
+    if (p != n) REJECT_LAYERED("runs cover fewer than width*height pixels");
+    return 1;
 }

@@ -47,7 +47,7 @@ static void check_classic_examples(void)
         col[i][2] = (unsigned char)(10 * i + 3);
         col[i][3] = (unsigned char)(10 * i + 4);
     }
-    th_config("reference encoder: §10 example, Z_BUFFER ubyte+depth, 68 bytes");
+    th_config("reference encoder: §10 example, Z ubyte+depth, 68 bytes");
     s_header(&e, 0x004D6000, 0xC001, 0xD001, 5, 1, 5, 68);
     s_u32(&e, 1); s_u32(&e, 2);
     s_bytes(&e, col[1], 4); s_f(&e, 0.5f);
@@ -66,7 +66,7 @@ static void check_classic_examples(void)
                                    out, 67), 0);
     th_config_end();
 
-    th_config("reference encoder: BLEND ubyte, colour-only records, depth NONE");
+    th_config("reference encoder: BLEND ubyte, colour-only records");
     {
         unsigned char c[4][4] = {{1, 2, 3, 0}, {5, 6, 7, 8}, {9, 9, 9, 0},
                                  {0, 0, 0, 0}};
@@ -195,7 +195,8 @@ static void check_decoder(void)
     s_header(&e, 0x004D6000, 0xC001, 0xD001, 5, 1, 5, 92);
     s_u32(&e, 0); s_u32(&e, 0);
     s_u32(&e, 1); s_u32(&e, 2);
-    s_bytes(&e, col[1], 4); s_f(&e, 0.5f); s_bytes(&e, col[2], 4); s_f(&e, 0.25f);
+    s_bytes(&e, col[1], 4); s_f(&e, 0.5f);
+    s_bytes(&e, col[2], 4); s_f(&e, 0.25f);
     s_u32(&e, 0); s_u32(&e, 0);
     s_u32(&e, 1); s_u32(&e, 1); s_bytes(&e, col[4], 4); s_f(&e, 0.75f);
     s_u32(&e, 0); s_u32(&e, 0);
@@ -267,6 +268,28 @@ static void check_layered(void)
         TH_CHECK_INT(n, 95);
     }
     TH_CHECK_BYTES(out, e.b, e.n);
+    {
+        ref_sparse_layered d;
+        const char *why = "";
+        int ok = ref_decode_sparse_layered(e.b, e.n, &d, &why);
+        TH_CHECK(ok, "layered decode: %s", why);
+        if (ok) {
+            TH_CHECK_INT(d.num_runs, 2);
+            TH_CHECK_INT(d.num_fragments, 5);
+            for (p = 0; p < 4; p++) {
+                TH_CHECK_INT(d.counts[p], counts[p]);
+            }
+            TH_CHECK_BYTES(d.color + 4 * d.first[3], col[3][0], 8);
+            TH_CHECK(d.depth[d.first[2]] == dep[2][0], "decoded depth");
+            ref_sparse_layered_free(&d);
+        }
+        memcpy(out, e.b, e.n);
+        out[28 + 8] = 3;    /* first run claims 3 fragments, holds 2 */
+        TH_CHECK(!ref_decode_sparse_layered(out, e.n, &d, &why),
+                 "wrong fragment total accepted");
+        TH_CHECK(!ref_decode_sparse_layered(e.b, e.n - 1, &d, &why),
+                 "size beyond the buffer accepted");
+    }
     th_config_end();
 
     th_config("reference layered encoder: stops at the first empty "
@@ -404,11 +427,119 @@ static void check_random(void)
     }
 }
 
+/* Is the alpha of a raw fragment colour (ubyte if !is_float) nonzero? */
+static int frag_alpha(int is_float, const unsigned char *c)
+{
+    float a;
+    if (!is_float) return c[3] != 0;
+    memcpy(&a, c + 12, sizeof(a));
+    return a != 0.0f;
+}
+
+/* ref_random_layers: valid fragment buffers (active fragments first,
+ * front to back, empty slots zero with depth 1) that survive the layered
+ * encode/decode round trip. */
+static void check_random_layers(void)
+{
+    enum { W = 30, H = 20, L = 4, N = W * H };
+    static const IceTEnum formats[2] = {ICET_IMAGE_COLOR_RGBA_UBYTE,
+                                        ICET_IMAGE_COLOR_RGBA_FLOAT};
+    int f;
+
+    for (f = 0; f < 2; f++) {
+        size_t cb = ref_color_bytes(formats[f]);
+        unsigned char *col = (unsigned char *)malloc(N * L * cb);
+        float *dep = (float *)malloc(N * L * sizeof(float));
+        size_t cap = 28 + 12 * (N + 1) + N * (sizeof(IceTLayerCount) +
+                                             L * (cb + 4));
+        unsigned char *enc = (unsigned char *)malloc(cap);
+        int p, l, used = 0, valid = 1, bad_p = -1, order_ok = 1;
+        size_t n;
+        ref_sparse_layered d;
+        const char *why = "";
+        th_rng rng;
+
+        th_config("reference random layers %s %dx%d x%d",
+                  f ? "float" : "ubyte", W, H, L);
+        th_rng_seed(&rng, 4242 + (unsigned)f);
+        ref_random_layers(&rng, formats[f], W, H, L, 0.6, col, dep);
+        for (p = 0; p < N; p++) {
+            int k = 0;
+            while (k < L && frag_alpha(f, col + (p * L + k) * cb)) {
+                k++;
+            }
+            used += k > 0;
+            for (l = 0; l < L; l++) {
+                const unsigned char *c = col + (p * L + l) * cb;
+                size_t i;
+                if (l < k) {
+                    if (dep[p * L + l] < 0.0f || dep[p * L + l] >= 1.0f ||
+                        (l > 0 && dep[p * L + l] < dep[p * L + l - 1])) {
+                        valid = 0;
+                    }
+                } else {
+                    for (i = 0; i < cb; i++) valid &= c[i] == 0;
+                    valid &= dep[p * L + l] == 1.0f;
+                }
+            }
+            if (!valid && bad_p < 0) bad_p = p;
+        }
+        TH_CHECK(valid, "pixel %d is not a valid fragment list", bad_p);
+        TH_CHECK(used > N / 2 && used < N * 7 / 10, "%d of %d pixels used",
+                 used, N);
+
+        n = ref_encode_sparse_layered(formats[f], W, H, L, N, col, dep, enc,
+                                      cap);
+        TH_CHECK(n > 0, "layered encoding failed");
+        if (n > 0 && TH_CHECK(ref_decode_sparse_layered(enc, n, &d, &why),
+                              "decode: %s", why)) {
+            int same = 1;
+            for (p = 0; p < N; p++) {
+                int k = d.counts[p];
+                same &= k <= L;
+                if (k > L) break;
+                same &= memcmp(d.color + (size_t)d.first[p] * cb,
+                               col + (size_t)p * L * cb, (size_t)k * cb) == 0;
+                same &= memcmp(d.depth + d.first[p], dep + p * L,
+                               (size_t)k * sizeof(float)) == 0;
+                /* the fragment after the last copied one is empty */
+                same &= k == L || !frag_alpha(f, col + (p * L + k) * cb);
+            }
+            TH_CHECK(same, "layered round trip changed fragments");
+            ref_sparse_layered_free(&d);
+        }
+
+        /* the blender sorts: reversing a pixel's fragments changes nothing */
+        for (p = 0; p < N; p++) {
+            unsigned char rc[L * 16];
+            float rd[L];
+            double a[4], b[4], zero[4] = {0, 0, 0, 1};
+            int k = 0;
+            while (k < L && dep[p * L + k] < 1.0f) k++;
+            for (l = 0; l < k; l++) {
+                memcpy(rc + l * cb, col + (p * L + k - 1 - l) * cb, cb);
+                rd[l] = dep[p * L + k - 1 - l];
+            }
+            ref_blend_fragments(formats[f], col + p * L * cb, dep + p * L, k,
+                                zero, a);
+            ref_blend_fragments(formats[f], rc, rd, k, zero, b);
+            order_ok &= a[0] == b[0] && a[1] == b[1] && a[2] == b[2] &&
+                        a[3] == b[3];
+        }
+        TH_CHECK(order_ok, "fragment blend depends on input order");
+        free(col);
+        free(dep);
+        free(enc);
+        th_config_end();
+    }
+}
+
 int t_reference_sparse(void)
 {
     check_classic_examples();
     check_decoder();
     check_layered();
     check_random();
+    check_random_layers();
     return 0;
 }

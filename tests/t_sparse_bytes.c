@@ -15,7 +15,6 @@
 
 #define MAGIC 0x004D6000
 
-static const IceTUByte no_ub[4] = {0, 0, 0, 0};
 static const IceTFloat no_f[4] = {0, 0, 0, 0};
 
 /* RGBA_UBYTE colour of pixel i in the tests: distinct bytes. */
@@ -447,8 +446,8 @@ static void corrupt_runs(void)
     struct { int offset; IceTInt value; const char *what; } cases[] = {
         {28, 6, "first inactive count past the pixel count"},
         {32, 5, "first active count past the pixel count"},
-        {56, 0x7FFFFFFF, "second inactive count huge"},
-        {60, 2, "second active count past the used bytes"},
+        {52, 0x7FFFFFFF, "second inactive count huge"},
+        {56, 2, "second active count past the used bytes"},
         {24, 60, "used size cuts the last record"},
         {24, 56, "used size cuts the last run header"},
         {24, 30, "used size inside the first run header"},
@@ -501,6 +500,5 @@ int t_sparse_bytes(void)
                ICET_IMAGE_DEPTH_FLOAT, "BLEND float (+ ignored depth)");
     decompress_variants();
     corrupt_runs();
-    (void)no_ub;
     return th_failures() == 0 ? 0 : 1;
 }

@@ -142,6 +142,17 @@ static IceTCommunicator sized_comm(const char *fn)
     return comm;
 }
 
+/* A blocking send, or a posted one whose request goes to requests[*n]. */
+static void send_piece(const void *piece, IceTSizeType count, IceTEnum type,
+                       int dest, int tag, IceTCommRequest *requests, int *n)
+{
+    if (requests != NULL) {
+        requests[(*n)++] = icetCommIsend(piece, count, type, dest, tag);
+    } else {
+        icetCommSend(piece, count, type, dest, tag);
+    }
+}
+
 /* Sends one sized message; with requests != NULL every piece is posted
  * non-blocking and its request stored there.  header must live until the
  * requests finish.  Returns the number of requests. */
@@ -153,29 +164,20 @@ static int send_sized(IceTCommunicator comm, const void *buf,
     IceTSizeType offset, length;
     int n = 0;
 
-#define SEND_PIECE(piece, count, type)                                      \
-    do {                                                                    \
-        if (requests != NULL) {                                             \
-            requests[n++] = icetCommIsend(piece, count, type, dest, tag);   \
-        } else {                                                            \
-            icetCommSend(piece, count, type, dest, tag);                    \
-        }                                                                   \
-    } while (0)
-
     if (icetCommFindProbe(comm) != NULL) {
         if (num_bytes > 0 && num_bytes < ICET_COMM_SIZED_CHUNK) {
-            SEND_PIECE(bytes, num_bytes, ICET_BYTE);
+            send_piece(bytes, num_bytes, ICET_BYTE, dest, tag, requests, &n);
             return n;
         }
-        SEND_PIECE(header, 0, ICET_BYTE); /* "size first follows" */
+        /* Empty announcement: "size first follows". */
+        send_piece(header, 0, ICET_BYTE, dest, tag, requests, &n);
     }
     *header = num_bytes;
-    SEND_PIECE(header, 1, ICET_INT);
+    send_piece(header, 1, ICET_INT, dest, tag, requests, &n);
     for (offset = 0; offset < num_bytes; offset += length) {
         length = chunk_length(num_bytes, offset);
-        SEND_PIECE(bytes + offset, length, ICET_BYTE);
+        send_piece(bytes + offset, length, ICET_BYTE, dest, tag, requests, &n);
     }
-#undef SEND_PIECE
     return n;
 }
 

@@ -245,7 +245,7 @@ void icetComposite(IceTImage destBuffer,
 {
     static const char who[] = "icetComposite";
     const IceTEnum mode = icetCurrentCompositeMode();
-    IceTEnum color_format, depth_format;
+    IceTEnum dest_color, dest_depth;
     IceTSizeType n, color_bytes, depth_bytes;
     IceTByte *dc, *dd;
     const IceTByte *sc, *sd;
@@ -254,11 +254,11 @@ void icetComposite(IceTImage destBuffer,
         icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);
         return;
     }
-    color_format = icetImageGetColorFormat(destBuffer);
-    depth_format = icetImageGetDepthFormat(destBuffer);
+    dest_color = icetImageGetColorFormat(destBuffer);
+    dest_depth = icetImageGetDepthFormat(destBuffer);
     n = icetImageGetNumPixels(destBuffer);
-    if (color_format != icetImageGetColorFormat(srcBuffer)
-        || depth_format != icetImageGetDepthFormat(srcBuffer)) {
+    if (dest_color != icetImageGetColorFormat(srcBuffer)
+        || dest_depth != icetImageGetDepthFormat(srcBuffer)) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "%s: images of different formats.", who);
         return;
@@ -270,7 +270,7 @@ void icetComposite(IceTImage destBuffer,
         return;
     }
     if (mode == ICET_COMPOSITE_MODE_Z_BUFFER
-        && depth_format != ICET_IMAGE_DEPTH_FLOAT) {
+        && dest_depth != ICET_IMAGE_DEPTH_FLOAT) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s: Z_BUFFER compositing needs a depth buffer.", who);
         return;
@@ -295,7 +295,7 @@ void icetComposite(IceTImage destBuffer,
 
     icetTimingBlendBegin();
     if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
-        switch (color_format) {
+        switch (dest_color) {
           case ICET_IMAGE_COLOR_RGBA_UBYTE:
             icetCompositeFull(dc, dd, sc, sd, n, 4, 1, 0, 0); break;
           case ICET_IMAGE_COLOR_RGBA_FLOAT:
@@ -305,17 +305,17 @@ void icetComposite(IceTImage destBuffer,
           default:
             icetCompositeFull(dc, dd, sc, sd, n, 0, 1, 0, 0); break;
         }
-    } else if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    } else if (dest_color == ICET_IMAGE_COLOR_RGBA_UBYTE) {
         if (srcOnTop) icetCompositeFull(dc, dd, sc, sd, n, 4, 0, 0, 1);
         else          icetCompositeFull(dc, dd, sc, sd, n, 4, 0, 0, 0);
-    } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+    } else if (dest_color == ICET_IMAGE_COLOR_RGBA_FLOAT) {
         if (srcOnTop) icetCompositeFull(dc, dd, sc, sd, n, 16, 0, 1, 1);
         else          icetCompositeFull(dc, dd, sc, sd, n, 16, 0, 1, 0);
     } else {
         /* No alpha to blend with: the image on top is the answer. */
         icetRaiseWarning(ICET_INVALID_VALUE,
                          "%s: colour format 0x%X cannot be blended; keeping"
-                         " the image on top.", who, (unsigned)color_format);
+                         " the image on top.", who, (unsigned)dest_color);
         if (srcOnTop && color_bytes > 0) {
             memmove(dc, sc, (size_t)n*(size_t)color_bytes);
         }
@@ -335,7 +335,7 @@ void icetCompressedSubComposite(IceTImage destBuffer,
     static const char who[] = "icetCompressedSubComposite";
     const IceTEnum mode = icetCurrentCompositeMode();
     const IceTInt *header;
-    IceTEnum color_format;
+    IceTEnum dest_color;
     IceTSizeType n, image_pixels, color_bytes, depth_bytes, done = 0;
     IceTByte *color, *depth;
     IceTByte dummy[4];
@@ -346,14 +346,14 @@ void icetCompressedSubComposite(IceTImage destBuffer,
         icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);
         return;
     }
-    color_format = icetImageGetColorFormat(destBuffer);
+    dest_color = icetImageGetColorFormat(destBuffer);
     if (mode == ICET_COMPOSITE_MODE_Z_BUFFER
         && icetImageGetDepthFormat(destBuffer) != ICET_IMAGE_DEPTH_FLOAT) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s: Z_BUFFER compositing needs a depth buffer.", who);
         return;
     }
-    if (!icetSparseFitsMode(srcBuffer, mode, color_format, who)) return;
+    if (!icetSparseFitsMode(srcBuffer, mode, dest_color, who)) return;
     header = icetSparseImageHeaderConst(srcBuffer);
     n = header[ICET_IMAGE_WIDTH_INDEX]*header[ICET_IMAGE_HEIGHT_INDEX];
     image_pixels = icetImageGetNumPixels(destBuffer);
@@ -366,7 +366,7 @@ void icetCompressedSubComposite(IceTImage destBuffer,
 
     color = dummy;
     depth = dummy;
-    if (color_format != ICET_IMAGE_COLOR_NONE) {
+    if (dest_color != ICET_IMAGE_COLOR_NONE) {
         color = (IceTByte *)icetImageGetColorVoid(destBuffer, &color_bytes);
         if (color == NULL) return;              /* read-only image */
         color += (size_t)offset*(size_t)color_bytes;
@@ -382,7 +382,7 @@ void icetCompressedSubComposite(IceTImage destBuffer,
 
     icetTimingBlendBegin();
     if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
-        switch (color_format) {
+        switch (dest_color) {
           case ICET_IMAGE_COLOR_RGBA_UBYTE:
             done = icetCompositeIntoZUByte(runs, runs_end, n, color, depth);
             break;
@@ -398,7 +398,7 @@ void icetCompressedSubComposite(IceTImage destBuffer,
                                                depth);
             break;
         }
-    } else if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    } else if (dest_color == ICET_IMAGE_COLOR_RGBA_UBYTE) {
         done = srcOnTop
              ? icetCompositeIntoOverUByte(runs, runs_end, n, color, depth)
              : icetCompositeIntoUnderUByte(runs, runs_end, n, color, depth);
@@ -428,7 +428,9 @@ void icetCompressedComposite(IceTImage destBuffer,
                        (int)icetSparseImageGetNumPixels(srcBuffer));
         return;
     }
-    icetCompressedSubComposite(destBuffer, 0, srcBuffer, srcOnTop);
+    /* Same pixel count: the sub-composite at pixel 0 is the whole. */
+    icetCompressedSubComposite(destBuffer, 0,
+                               srcBuffer, srcOnTop);
 }
 
 /* ---- Sparse with sparse ------------------------------------------------- */

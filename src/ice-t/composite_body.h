@@ -56,6 +56,7 @@ static IceTSizeType ICETP_FUNCTION(const IceTByte *runs,
 {
     const IceTByte *pos = runs;
     IceTSizeType done = 0;
+    (void)depth;                /* merges of colour-only records ignore it */
 
     while (done < num_pixels) {
         IceTUInt inactive, active, i;

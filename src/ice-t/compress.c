@@ -82,15 +82,15 @@ static void icetCompressWalkImage(const IceTImage image,
                                   const char *who)
 {
     const IceTEnum mode = icetCurrentCompositeMode();
-    const IceTEnum color_format = icetImageGetColorFormat(image);
-    const IceTEnum depth_format = icetImageGetDepthFormat(image);
+    const IceTEnum in_color = icetImageGetColorFormat(image);
+    const IceTEnum in_depth = icetImageGetDepthFormat(image);
     const IceTEnum out_depth = mode == ICET_COMPOSITE_MODE_BLEND
-                             ? ICET_IMAGE_DEPTH_NONE : depth_format;
+                             ? ICET_IMAGE_DEPTH_NONE : in_depth;
     IceTSizeType pixel_size;
     IceTByte *runs;
     IceTByte *end = NULL;
 
-    if (!icetSparseImagePrepareOutput(out, color_format, out_depth,
+    if (!icetSparseImagePrepareOutput(out, in_color, out_depth,
                                       out_width, out_height, who)) {
         icetSparseImageMakeEmpty(out);
         return;
@@ -99,11 +99,11 @@ static void icetCompressWalkImage(const IceTImage image,
 
     walk->color = icet_no_pixels;
     walk->depth = icet_no_pixels;
-    if (color_format != ICET_IMAGE_COLOR_NONE) {
+    if (in_color != ICET_IMAGE_COLOR_NONE) {
         walk->color = (const IceTByte *)icetImageGetColorConstVoid(
                                                         image, &pixel_size);
     }
-    if (depth_format != ICET_IMAGE_DEPTH_NONE) {
+    if (in_depth != ICET_IMAGE_DEPTH_NONE) {
         walk->depth = (const IceTByte *)icetImageGetDepthConstVoid(
                                                         image, &pixel_size);
     }
@@ -115,14 +115,14 @@ static void icetCompressWalkImage(const IceTImage image,
     }
 
     if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
-        if (depth_format != ICET_IMAGE_DEPTH_FLOAT) {
+        if (in_depth != ICET_IMAGE_DEPTH_FLOAT) {
             icetRaiseError(ICET_INVALID_OPERATION,
                            "%s: Z_BUFFER compositing needs a depth buffer.",
                            who);
             icetCompressLeaveCleared(out);
             return;
         }
-        switch (color_format) {
+        switch (in_color) {
           case ICET_IMAGE_COLOR_RGBA_UBYTE:
             end = icetCompressZUByte(walk, runs); break;
           case ICET_IMAGE_COLOR_RGBA_FLOAT:
@@ -133,7 +133,7 @@ static void icetCompressWalkImage(const IceTImage image,
             end = icetCompressZDepthOnly(walk, runs); break;
         }
     } else if (mode == ICET_COMPOSITE_MODE_BLEND) {
-        switch (color_format) {
+        switch (in_color) {
           case ICET_IMAGE_COLOR_RGBA_UBYTE:
             end = icetCompressBlendUByte(walk, runs); break;
           case ICET_IMAGE_COLOR_RGBA_FLOAT:
@@ -141,7 +141,7 @@ static void icetCompressWalkImage(const IceTImage image,
           default:
             icetRaiseError(ICET_INVALID_VALUE,
                            "%s: colour format 0x%X cannot be blended.", who,
-                           (unsigned)color_format);
+                           (unsigned)in_color);
             icetCompressLeaveCleared(out);
             return;
         }

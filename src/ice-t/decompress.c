@@ -89,11 +89,11 @@ typedef IceTSizeType (*IceTDecodeFunction)(const IceTByte *, const IceTByte *,
 static IceTByte icet_no_color[4];
 
 /* The decoder for these formats (chosen once per call, not per pixel). */
-static IceTDecodeFunction icetDecoder(IceTEnum color_format,
+static IceTDecodeFunction icetDecoder(IceTEnum sparse_color,
                                       IceTBoolean record_depth,
                                       IceTBoolean correct)
 {
-    switch (color_format) {
+    switch (sparse_color) {
       case ICET_IMAGE_COLOR_RGBA_UBYTE:
         if (correct) {
             return record_depth ? icetDecompressZUByteCorrect
@@ -117,7 +117,7 @@ static IceTDecodeFunction icetDecoder(IceTEnum color_format,
  * RGBA_UBYTE, floats otherwise).  A variable that is not set yet (the true
  * background before the first frame) reads as transparent black rather
  * than raising. */
-static void icetReadBackground(IceTEnum color_format,
+static void icetReadBackground(IceTEnum sparse_color,
                                IceTBoolean correct,
                                IceTByte background[16])
 {
@@ -126,12 +126,12 @@ static void icetReadBackground(IceTEnum color_format,
     const IceTEnum word_pname = correct ? ICET_TRUE_BACKGROUND_COLOR_WORD
                                         : ICET_BACKGROUND_COLOR_WORD;
     memset(background, 0, 16);
-    if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    if (sparse_color == ICET_IMAGE_COLOR_RGBA_UBYTE) {
         if (icetStateGetType(word_pname) == ICET_INT
             && icetStateGetNumEntries(word_pname) >= 1) {
             memcpy(background, icetUnsafeStateGetInteger(word_pname), 4);
         }
-    } else if (color_format != ICET_IMAGE_COLOR_NONE) {
+    } else if (sparse_color != ICET_IMAGE_COLOR_NONE) {
         if (icetStateGetType(color_pname) == ICET_FLOAT
             && icetStateGetNumEntries(color_pname) >= 4) {
             memcpy(background, icetUnsafeStateGetFloat(color_pname), 16);
@@ -146,10 +146,11 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
                                  const char *who)
 {
     const IceTInt *header;
-    IceTEnum color_format, depth_format;
+    IceTEnum sparse_color, sparse_depth;
     IceTSizeType num_pixels, image_pixels, pixel_size, done;
     IceTByte *color_out = icet_no_color;
     IceTByte *depth_out = NULL;
+    IceTEnum image_depth;
     IceTByte background[16];
     IceTDecodeFunction decode;
     const IceTByte *runs;
@@ -160,17 +161,17 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
         return;
     }
     header = icetSparseImageHeaderConst(compressed_image);
-    color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
-    depth_format = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
+    sparse_color = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    sparse_depth = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
     num_pixels = header[ICET_IMAGE_WIDTH_INDEX]*header[ICET_IMAGE_HEIGHT_INDEX];
     image_pixels = icetImageGetNumPixels(image);
-    if (color_format != icetImageGetColorFormat(image)
-        || (depth_format == ICET_IMAGE_DEPTH_FLOAT
+    if (sparse_color != icetImageGetColorFormat(image)
+        || (sparse_depth == ICET_IMAGE_DEPTH_FLOAT
             && icetImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT)) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "%s: sparse image formats 0x%X/0x%X do not fit an"
-                       " image of 0x%X/0x%X.", who, (unsigned)color_format,
-                       (unsigned)depth_format,
+                       " image of 0x%X/0x%X.", who, (unsigned)sparse_color,
+                       (unsigned)sparse_depth,
                        (unsigned)icetImageGetColorFormat(image),
                        (unsigned)icetImageGetDepthFormat(image));
         return;
@@ -182,15 +183,16 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
                        (int)num_pixels, (int)offset, (int)image_pixels);
         return;
     }
-    decode = icetDecoder(color_format, depth_format == ICET_IMAGE_DEPTH_FLOAT,
+    decode = icetDecoder(sparse_color, sparse_depth == ICET_IMAGE_DEPTH_FLOAT,
                          correct);
 
-    if (color_format != ICET_IMAGE_COLOR_NONE) {
+    if (sparse_color != ICET_IMAGE_COLOR_NONE) {
         color_out = (IceTByte *)icetImageGetColorVoid(image, &pixel_size);
         if (color_out == NULL) return;          /* read-only image */
         color_out += (size_t)offset*pixel_size;
     }
-    if (icetImageGetDepthFormat(image) == ICET_IMAGE_DEPTH_FLOAT) {
+    image_depth = icetImageGetDepthFormat(image);
+    if (image_depth == ICET_IMAGE_DEPTH_FLOAT) {
         depth_out = (IceTByte *)icetImageGetDepthVoid(image, &pixel_size);
         if (depth_out == NULL) return;
         depth_out += (size_t)offset*pixel_size;
@@ -200,7 +202,7 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
         return;
     }
 
-    icetReadBackground(color_format, correct, background);
+    icetReadBackground(sparse_color, correct, background);
 
     icetTimingCompressBegin();
     runs = icetSparseImageRunsConst(compressed_image);
@@ -211,7 +213,7 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
     if (done < num_pixels) {
         /* Leave the rest as background so the image is fully defined; the
          * empty run list below decodes to exactly that. */
-        const IceTSizeType colour_bytes = icetColorFormatBytes(color_format);
+        const IceTSizeType colour_bytes = icetColorFormatBytes(sparse_color);
         icetRaiseError(ICET_INVALID_VALUE,
                        "%s: corrupt sparse image (runs end after %d of %d"
                        " pixels).", who, (int)done, (int)num_pixels);
@@ -228,19 +230,29 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
     icetTimingCompressEnd();
 }
 
+/* Whole-image variants: the image takes the sparse image's dimensions
+ * first (icetImageSetDimensions checks they fit its buffer). */
+static void icetDecompressWhole(const IceTSparseImage compressed_image,
+                                IceTImage image,
+                                IceTBoolean correct,
+                                const char *who)
+{
+    if (image.opaque_internals != NULL
+        && !icetSparseImageIsNull(compressed_image)) {
+        const IceTInt *h = icetSparseImageHeaderConst(compressed_image);
+        icetImageSetDimensions(image, h[ICET_IMAGE_WIDTH_INDEX],
+                               h[ICET_IMAGE_HEIGHT_INDEX]);
+    }
+    icetDecompressCommon(compressed_image, 0, image, correct, who);
+}
+
 /* ---- Public ------------------------------------------------------------- */
 
 void icetDecompressImage(const IceTSparseImage compressed_image,
                          IceTImage image)
 {
-    IceTSizeType width = icetSparseImageGetWidth(compressed_image);
-    IceTSizeType height = icetSparseImageGetHeight(compressed_image);
-    if (image.opaque_internals != NULL && !icetSparseImageIsNull(
-                                                        compressed_image)) {
-        icetImageSetDimensions(image, width, height);
-    }
-    icetDecompressCommon(compressed_image, 0, image, ICET_FALSE,
-                         "icetDecompressImage");
+    icetDecompressWhole(compressed_image, image, ICET_FALSE,
+                        "icetDecompressImage");
 }
 
 void icetDecompressSubImage(const IceTSparseImage compressed_image,
@@ -255,14 +267,8 @@ void icetDecompressImageCorrectBackground(
                                 const IceTSparseImage compressed_image,
                                 IceTImage image)
 {
-    IceTSizeType width = icetSparseImageGetWidth(compressed_image);
-    IceTSizeType height = icetSparseImageGetHeight(compressed_image);
-    if (image.opaque_internals != NULL && !icetSparseImageIsNull(
-                                                        compressed_image)) {
-        icetImageSetDimensions(image, width, height);
-    }
-    icetDecompressCommon(compressed_image, 0, image, ICET_TRUE,
-                         "icetDecompressImageCorrectBackground");
+    icetDecompressWhole(compressed_image, image, ICET_TRUE,
+                        "icetDecompressImageCorrectBackground");
 }
 
 void icetDecompressSubImageCorrectBackground(

@@ -20,6 +20,26 @@
 /* Bytes of the two counts every run header starts with. */
 #define ICET_RUN_COUNTS_BYTES ((IceTSizeType)(2*sizeof(IceTRunLengthType)))
 
+/* A reader of the runs of a sparse image and a writer of canonical runs,
+ * used by split_body.h and cc_composite_body.h (and their hooks). */
+typedef struct {
+    const IceTByte *pos;        /* next record, or next run header */
+    const IceTByte *end;        /* end of the input's used bytes */
+    IceTSizeType inactive_left; /* of the current run */
+    IceTSizeType active_left;
+    IceTSizeType frags_left;    /* layered: fragments of active_left */
+    IceTSizeType pixels_left;   /* not yet covered by a loaded run */
+    IceTSizeType unit;
+} IceTSparseCursor;
+
+typedef struct {
+    IceTByte *run;              /* header of the open run */
+    IceTByte *out;              /* next byte to write */
+    IceTUInt inactive;
+    IceTUInt active;
+    IceTSizeType frags;         /* layered: fragments of the open run */
+} IceTSparseWriter;
+
 static inline IceTUInt icetLoadU32(const IceTByte *p)
 {
     IceTRunLengthType v;

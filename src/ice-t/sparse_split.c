@@ -286,6 +286,11 @@ typedef struct {
     IceTSizeType inactive_left;
     IceTSizeType active_left;
 } IceTInterlaceMark;
+/* The documented scratch size is sizeof(void *) + 2*sizeof(IceTSizeType) a
+ * block; a mark must fit in it (this fails to compile otherwise). */
+typedef char icet_interlace_mark_fits[
+    sizeof(IceTInterlaceMark)
+        <= sizeof(void *) + 2*sizeof(IceTSizeType) ? 1 : -1];
 
 void icetSparseImageInterlace(const IceTSparseImage in_image,
                               IceTInt eventual_num_partitions,

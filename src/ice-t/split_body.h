@@ -50,26 +50,8 @@
  *                         run's fragment total.
  */
 
-#ifndef ICET_SPARSE_CURSOR_DEFINED
-#define ICET_SPARSE_CURSOR_DEFINED
-typedef struct {
-    const IceTByte *pos;        /* next record, or next run header */
-    const IceTByte *end;        /* end of the input's used bytes */
-    IceTSizeType inactive_left; /* of the current run */
-    IceTSizeType active_left;
-    IceTSizeType frags_left;    /* layered: fragments of active_left */
-    IceTSizeType pixels_left;   /* not yet covered by a loaded run */
-    IceTSizeType unit;
-} IceTSparseCursor;
-
-typedef struct {
-    IceTByte *run;              /* header of the open run */
-    IceTByte *out;              /* next byte to write */
-    IceTUInt inactive;
-    IceTUInt active;
-    IceTSizeType frags;         /* layered: fragments of the open run */
-} IceTSparseWriter;
-#endif
+/* IceTSparseCursor and IceTSparseWriter are in sparse_records.h, so that
+ * hooks defined before this inclusion can use them. */
 
 #ifndef ICETS_NAME
 #error "split_body.h needs ICETS_NAME"

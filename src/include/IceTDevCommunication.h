@@ -24,9 +24,10 @@
 extern "C" {
 #endif
 
-/* As sendbuf of Gather, Gatherv, Allgather or Alltoall: "my part is already
- * in place in recvbuf" (at my slot: rank*sendcount elements, or
- * recvoffsets[rank] for Gatherv), so recvbuf is needed on every rank. */
+/* As sendbuf of Gather, Gatherv or Allgather: "my part is already in place
+ * in recvbuf" (at my slot: rank*sendcount elements, or recvoffsets[rank]
+ * for Gatherv), so recvbuf is needed on every rank.  For Alltoall: recvbuf
+ * holds what I send and is overwritten with what I receive. */
 #define ICET_IN_PLACE_COLLECT ((void *)(-1))
 
 ICET_EXPORT IceTCommunicator icetCommDuplicate(void);

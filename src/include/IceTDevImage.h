@@ -252,6 +252,10 @@ ICET_EXPORT void icetDecompressSubImageCorrectBackground(
                                         IceTSizeType offset,
                                         IceTImage image);
 
+/* Z_BUFFER: a pixel wins only when strictly nearer, so ties keep the
+ * destination here and the FRONT argument in the sparse-with-sparse
+ * composite.  BLEND: front over back (srcOnTop says which is in front).
+ * Formats must match (ICET_INVALID_VALUE). */
 ICET_EXPORT void icetComposite(IceTImage destBuffer,
                                const IceTImage srcBuffer,
                                int srcOnTop);

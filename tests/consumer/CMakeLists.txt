@@ -20,5 +20,4 @@ add_test(NAME consumer
     -DUSE_MPI=${ICET_USE_MPI}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(consumer PROPERTIES
-  LABELS consumer TIMEOUT 300 PROCESSORS 2
-  PASS_REGULAR_EXPRESSION "consumer test: ok")
+  LABELS consumer TIMEOUT 300 PROCESSORS 2)

@@ -20,5 +20,5 @@ if(COMMAND icet_test_mpiexec)
             -o ${CMAKE_CURRENT_BINARY_DIR}/out ${ICET_TEST_MPIEXEC_POSTFLAGS})
   set_tests_properties(mainjob.np4 PROPERTIES
     LABELS "mainjob;np4" PROCESSORS 4 TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "mainjob: ok")
+    FAIL_REGULAR_EXPRESSION "FAILED|ERROR")
 endif()

@@ -76,11 +76,25 @@ static long expected_sparse_bytes(const IceTUByte *rgba, long num_pixels,
     return bytes;
 }
 
+/* mkdir -p */
 static int make_directory(const char *path)
 {
-    if (mkdir(path, 0777) == 0 || errno == EEXIST) return 0;
-    perror(path);
-    return -1;
+    char partial[4096];
+    size_t i, n = strlen(path);
+    if (n == 0 || n >= sizeof(partial)) {
+        fprintf(stderr, "mainjob: bad output directory \"%s\"\n", path);
+        return -1;
+    }
+    for (i = 1; i <= n; ++i) {
+        if (path[i] != '/' && path[i] != '\0') continue;
+        memcpy(partial, path, i);
+        partial[i] = '\0';
+        if (mkdir(partial, 0777) != 0 && errno != EEXIST) {
+            perror(partial);
+            return -1;
+        }
+    }
+    return 0;
 }
 
 /* Side by side, straight alpha, top row first (IceT rows go bottom up). */

@@ -28,4 +28,5 @@ endif()
 
 include_directories(${ICET_INCLUDE_DIRS})
 add_executable(icet_consumer main.c)
-target_link_libraries(icet_consumer ${ICET_MPI_LIBS} ${ICET_CORE_LIBS})
+# IceTMPI brings IceTCore and MPI::MPI_C along.
+target_link_libraries(icet_consumer IceTMPI)
