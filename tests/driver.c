@@ -146,7 +146,7 @@ int main(int argc, char **argv)
         return 0;
     }
 
-    comm = icetCreateMPICommunicator(MPI_COMM_WORLD);
+    comm = icetCreateMPICommunicator(MPI_COMM_WORLD); /* for th_comm() */
     th__init(comm, quiet);
 
     if (all) {

@@ -159,7 +159,7 @@ int rc_check_colors(const ref_image *actual, const ref_image *expected,
     if (color_format == ICET_IMAGE_COLOR_NONE) {
         return 1;
     }
-    if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    if (ICET_IMAGE_COLOR_RGBA_UBYTE == color_format) {
         tol = (steps + 1e-6) / 255.0;
     } else {
         tol = 1e-6 * steps;

@@ -150,17 +150,17 @@ void ref_fill_empty(ref_image *img, const double bg[4])
 
 /* ---- conversion ---- */
 
-size_t ref_color_bytes(IceTEnum color_format)
+size_t ref_color_bytes(IceTEnum cformat)
 {
-    if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) return 4;
-    if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) return 16;
-    if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) return 12;
+    if (cformat == ICET_IMAGE_COLOR_RGBA_UBYTE) return 4;
+    if (cformat == ICET_IMAGE_COLOR_RGBA_FLOAT) return 16;
+    if (cformat == ICET_IMAGE_COLOR_RGB_FLOAT) return 12;
     return 0;
 }
 
-size_t ref_depth_bytes(IceTEnum depth_format)
+size_t ref_depth_bytes(IceTEnum dformat)
 {
-    return depth_format == ICET_IMAGE_DEPTH_FLOAT ? 4 : 0;
+    return dformat == ICET_IMAGE_DEPTH_FLOAT ? 4 : 0;
 }
 
 unsigned char ref_to_ubyte(double v)
@@ -175,48 +175,48 @@ unsigned char ref_to_ubyte(double v)
     return (unsigned char)s;
 }
 
-void ref_image_export(const ref_image *img, IceTEnum color_format,
-                      IceTEnum depth_format, void *color_out,
+void ref_image_export(const ref_image *img, IceTEnum cformat,
+                      IceTEnum dformat, void *color_out,
                       float *depth_out)
 {
     int p, c, n = ref_num_pixels(img);
     for (p = 0; p < n && color_out; p++) {
         const double *src = img->color + 4 * p;
-        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        if (cformat == ICET_IMAGE_COLOR_RGBA_UBYTE) {
             unsigned char *dst = (unsigned char *)color_out + 4 * p;
             for (c = 0; c < 4; c++) dst[c] = ref_to_ubyte(src[c]);
-        } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+        } else if (cformat == ICET_IMAGE_COLOR_RGBA_FLOAT) {
             float f[4];
             for (c = 0; c < 4; c++) f[c] = (float)src[c];
             memcpy((unsigned char *)color_out + 16 * (size_t)p, f, 16);
-        } else if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) {
+        } else if (cformat == ICET_IMAGE_COLOR_RGB_FLOAT) {
             float f[3];
             for (c = 0; c < 3; c++) f[c] = (float)src[c];
             memcpy((unsigned char *)color_out + 12 * (size_t)p, f, 12);
         }
     }
-    if (depth_out && depth_format == ICET_IMAGE_DEPTH_FLOAT) {
+    if (depth_out && dformat == ICET_IMAGE_DEPTH_FLOAT) {
         for (p = 0; p < n; p++) {
             depth_out[p] = (float)img->depth[p];
         }
     }
 }
 
-void ref_image_import(ref_image *img, IceTEnum color_format,
-                      IceTEnum depth_format, const void *color,
+void ref_image_import(ref_image *img, IceTEnum cformat,
+                      IceTEnum dformat, const void *color,
                       const float *depth)
 {
     int p, c, n = ref_num_pixels(img);
     for (p = 0; p < n && color; p++) {
         double *dst = img->color + 4 * p;
-        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        if (cformat == ICET_IMAGE_COLOR_RGBA_UBYTE) {
             const unsigned char *src = (const unsigned char *)color + 4 * p;
             for (c = 0; c < 4; c++) dst[c] = src[c] / 255.0;
-        } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+        } else if (cformat == ICET_IMAGE_COLOR_RGBA_FLOAT) {
             float f[4];
             memcpy(f, (const unsigned char *)color + 16 * (size_t)p, 16);
             for (c = 0; c < 4; c++) dst[c] = f[c];
-        } else if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) {
+        } else if (cformat == ICET_IMAGE_COLOR_RGB_FLOAT) {
             float f[3];
             memcpy(f, (const unsigned char *)color + 12 * (size_t)p, 12);
             for (c = 0; c < 3; c++) dst[c] = f[c];
@@ -226,7 +226,7 @@ void ref_image_import(ref_image *img, IceTEnum color_format,
         }
     }
     for (p = 0; p < n && depth; p++) {
-        img->depth[p] = depth_format == ICET_IMAGE_DEPTH_FLOAT
+        img->depth[p] = dformat == ICET_IMAGE_DEPTH_FLOAT
                       ? (double)depth[p] : 1.0;
     }
 }
@@ -271,11 +271,11 @@ static int frag_before(const ref_frag *x, const ref_frag *y, size_t bytes)
     return memcmp(x->color, y->color, bytes) < 0;
 }
 
-void ref_blend_fragments(IceTEnum color_format, const void *colors,
+void ref_blend_fragments(IceTEnum cformat, const void *colors,
                          const float *depths, int n, const double bg[4],
                          double out[4])
 {
-    size_t bytes = ref_color_bytes(color_format);
+    size_t bytes = ref_color_bytes(cformat);
     ref_frag local[64], *f = local;
     double acc[4];
     int i, j;
@@ -304,7 +304,7 @@ void ref_blend_fragments(IceTEnum color_format, const void *colors,
         one.width = one.height = 1;
         one.color = c;
         one.depth = NULL;
-        ref_image_import(&one, color_format, ICET_IMAGE_DEPTH_NONE,
+        ref_image_import(&one, cformat, ICET_IMAGE_DEPTH_NONE,
                          f[i].color, NULL);
         ref_over(c, acc, acc);
     }

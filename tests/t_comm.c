@@ -329,7 +329,7 @@ static void forwarding_and_bytes(void)
     int i;
 
     th_config("wrappers forward arguments and count bytes exactly");
-    icetStateSetInteger(ICET_BYTES_SENT, 0);
+    icetStateSetInteger(ICET_BYTES_SENT, 0); /* count from here */
 
     icetCommSend(buf, 10, ICET_INT, 3, 7);
     EXPECT_FORWARDED("Send", 10, ICET_INT);
@@ -441,7 +441,7 @@ static void large_counts(void)
 
     /* The recording communicator reads nothing, so huge counts are safe. */
     th_config("counts above 2^30 warn; ICET_BYTES_SENT saturates");
-    icetStateSetInteger(ICET_BYTES_SENT, 0);
+    icetStateSetInteger(ICET_BYTES_SENT, 0); /* count from here */
     icetCommSend(tiny, 1 << 30, ICET_BYTE, 0, 0);
     TH_CHECK_NO_ICET_ERROR();
     TH_CHECK_INT(bytes_sent(), 1 << 30);
@@ -456,7 +456,7 @@ static void large_counts(void)
     icetCommSend(tiny, 2, ICET_DOUBLE, 0, 0);
     TH_CHECK_INT(bytes_sent(), INT_MAX);
 
-    icetStateSetInteger(ICET_BYTES_SENT, 0);
+    icetStateSetInteger(ICET_BYTES_SENT, 0); /* count from here */
     icetCommAlltoall(tiny, 1 << 29, ICET_DOUBLE, tiny);
     TH_CHECK_NO_ICET_ERROR();
     TH_CHECK_INT(bytes_sent(), INT_MAX);
@@ -574,7 +574,7 @@ static void sized_exchanges(const char *kind, int has_probe)
         void *in;
 
         th_config("%s: sendrecv sized %d bytes, pair and ring", kind, size);
-        icetStateSetInteger(ICET_BYTES_SENT, 0);
+        icetStateSetInteger(ICET_BYTES_SENT, 0); /* count from here */
         in = icetCommSendrecvSized(out, size, partner, 30,
                                    ICET_STRATEGY_BUFFER_3, partner, 30,
                                    size, &got);
@@ -606,7 +606,7 @@ static void sized_blocking(const char *kind, int has_probe)
     IceTByte *out = make_payload(size);
 
     th_config("%s: blocking send/recv sized between pairs", kind);
-    icetStateSetInteger(ICET_BYTES_SENT, 0);
+    icetStateSetInteger(ICET_BYTES_SENT, 0); /* count from here */
     if (partner != g_rank) {
         for (step = 0; step < 2; step++) {
             if ((step == 0) == (g_rank < partner)) {

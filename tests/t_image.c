@@ -105,7 +105,7 @@ static void buffer_sizes(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
     TH_CHECK_INT(icetImageBufferSizeType(UB, 0xD002, 2, 2), 44);
     TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -154,7 +154,7 @@ static void assign_and_accessors(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
     TH_CHECK(icetImageGetColorcf(image) == NULL, "const float view of ubyte");
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     TH_CHECK(icetImageEqual(image, icetImageAssignBuffer(storage, 1, 1)),
              "images on one buffer differ");
     th_config_end();
@@ -175,7 +175,7 @@ static void assign_and_accessors(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
     TH_CHECK(icetImageGetDepthf(image) == NULL, "depth of depth NONE");
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     set_formats(RGB, DF);
     image = icetImageAssignBuffer(storage, 2, 2);
     check_header(buf, MAGIC_IMAGE, RGB, DF, 2, 2, 4, 92);
@@ -215,7 +215,7 @@ static void assign_and_accessors(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
     check_header(buf, MAGIC_IMAGE, UB, DNONE, 2, 2, 4, 44);
     set_formats(UB, DF);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -256,7 +256,7 @@ static void state_images(void)
     again = icetRetrieveStateImage(ICET_STRATEGY_BUFFER_2);
     TH_CHECK(icetImageIsNull(again), "retrieved an image from zeros");
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -317,7 +317,7 @@ static void pointer_images(void)
     icetImagePackageForSend(image, &packed, &ps);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
     TH_CHECK(packed == NULL && ps == 0, "packaged a pointer image");
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     TH_CHECK_BYTES(color, color_copy, sizeof(color_copy));
 
     /* Reading from a pointer image works. */
@@ -338,7 +338,7 @@ static void pointer_images(void)
     image = icetImagePointerAssignBuffer(NULL, 3, 2, color, depth);
     TH_CHECK(icetImageIsNull(image), "NULL buffer accepted");
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     set_formats(CNONE, DF);
     image = icetImagePointerAssignBuffer(storage, 3, 2, NULL, depth);
     TH_CHECK(!icetImageIsNull(image), "colour NONE needs no colour buffer");
@@ -383,7 +383,7 @@ static void set_dimensions(void)
     check_header(storage, MAGIC_IMAGE, UB, DF, 0, 5, 12, 28);
     icetImageSetDimensions(icetImageNull(), 1, 1);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -448,7 +448,7 @@ static void copy_pixels(void)
     out = icetImageAssignBuffer(out_storage, 2, 2);
     icetImageCopyPixels(in, 0, out, 0, 1);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     set_formats(UB, DF);
     th_config_end();
 
@@ -516,7 +516,7 @@ static void copy_region(void)
     out = icetImageAssignBuffer(out_storage, 3, 3);
     icetImageCopyRegion(in, in_vp, out, out_vp);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     set_formats(UB, DF);
     th_config_end();
 }
@@ -582,7 +582,7 @@ static void clears(void)
     set_formats(UB, DF);
     image = icetImageAssignBuffer(storage, 4, 3);
     fill_ub(image, 0);
-    icetImageClearAroundRegion(image, region);
+    icetImageClearAroundRegion(image, region); /* under test */
     ok = 1;
     for (i = 0; i < 12; i++) {
         int kept = i == 5 || i == 6;   /* (1,1) and (2,1) */
@@ -616,7 +616,7 @@ static void clears(void)
     set_background(ICET_TRUE_BACKGROUND_COLOR,
                    ICET_TRUE_BACKGROUND_COLOR_WORD);
     icetStateSetFloatv(ICET_BACKGROUND_COLOR, 4, bg);
-    icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, 0);
+    icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, 0); /* transparent */
     image = icetImageAssignBuffer(storage, 2, 1);
     fill_ub(image, 9);
     icetClearImageTrueBackground(image);
@@ -688,7 +688,7 @@ static void package(void)
     icetImagePackageForSend(icetImageNull(), &buffer, &size);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     TH_CHECK(buffer == NULL && size == 0, "packaged the null image");
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     free(copy);
     th_config_end();
 }
@@ -769,7 +769,7 @@ static void adjust(void)
     icetDiagnostics(ICET_DIAG_OFF);
     TH_CHECK(icetImageGetDepthf(image) == NULL, "depth after output");
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     icetImageAdjustForInput(image);
     check_header(storage, MAGIC_IMAGE, UB, DF, 3, 2, 6, 76);
     TH_CHECK(icetImageGetDepthcf(image)[5] == 0.01f + 0.005f, "depth kept");
@@ -790,7 +790,7 @@ static void adjust(void)
     icetDiagnostics(ICET_DIAG_OFF);
     icetImageAdjustForInput(image);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     check_header(storage, MAGIC_IMAGE, CNONE, DF, 3, 2, 6, 52);
     set_formats(UB, DF);
     th_config_end();
@@ -799,7 +799,7 @@ static void adjust(void)
 int t_image(void)
 {
     IceTContext context = icetCreateContext(th_comm());
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     null_image();
     buffer_sizes();
     assign_and_accessors();

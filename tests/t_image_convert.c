@@ -15,6 +15,8 @@
 #define UB   ICET_IMAGE_COLOR_RGBA_UBYTE
 #define RGBA ICET_IMAGE_COLOR_RGBA_FLOAT
 #define RGB  ICET_IMAGE_COLOR_RGB_FLOAT
+#define DEPTH_F ICET_IMAGE_DEPTH_FLOAT
+#define DEPTH_0 ICET_IMAGE_DEPTH_NONE
 #define NPIX 3
 #define GUARD 0x5A
 
@@ -68,7 +70,7 @@ static IceTImage source_image(IceTEnum format, IceTInt *storage)
 {
     IceTImage image;
     icetSetColorFormat(format);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(DEPTH_F);
     image = icetImageAssignBuffer(storage, NPIX, 1);
     if (format == UB) {
         memcpy(icetImageGetColorub(image), src_ub, sizeof(src_ub));
@@ -164,21 +166,21 @@ static void depth_and_errors(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
 
     /* Images without colour / depth. */
-    icetSetColorFormat(ICET_IMAGE_COLOR_NONE);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetColorFormat(ICET_IMAGE_COLOR_NONE); /* depth only */
+    icetSetDepthFormat(DEPTH_F);
     image = icetImageAssignBuffer(storage, NPIX, 1);
     icetImageCopyColorub(image, ub, UB);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
     icetImageCopyColorf(image, f, RGBA);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
     icetSetColorFormat(UB);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+    icetSetDepthFormat(DEPTH_0);
     image = icetImageAssignBuffer(storage, NPIX, 1);
     icetImageCopyDepthf(image, depth, ICET_IMAGE_DEPTH_FLOAT);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
     icetImageCopyColorub(icetImageNull(), ub, UB);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     {
         IceTUByte guard_ub[NPIX*4];
         IceTFloat guard_f[NPIX*4];

@@ -48,7 +48,7 @@ static void creation(void)
     th_config_end();
 
     th_config("create: private duplicate with MPI_ERRORS_RETURN and probe");
-    comm = icetCreateMPICommunicator(MPI_COMM_WORLD);
+    comm = icetCreateMPICommunicator(MPI_COMM_WORLD); /* under test */
     if (TH_CHECK(comm != ICET_COMM_NULL && comm->data != NULL,
                  "no communicator")) {
         mpi = *(MPI_Comm *)comm->data;
@@ -412,7 +412,7 @@ static void duplicates(void)
 static void probe_function(void)
 {
     IceTContext context = begin("probe: reports the size, leaves the message");
-    IceTCommunicator comm = icetGetCommunicator();
+    IceTCommunicator comm = icetGetCommunicator(); /* the context's copy */
     IceTCommProbeFunction probe = icetCommFindProbe(comm);
     IceTByte out[100], in[100];
     IceTInt small = 77, got = 0;
@@ -439,7 +439,7 @@ static void mpi_errors(void)
 {
     IceTContext context = begin("MPI errors become IceT errors; unknown "
                                 "types travel as bytes");
-    IceTCommunicator comm = icetGetCommunicator();
+    IceTCommunicator comm = icetGetCommunicator(); /* the context's copy */
     IceTByte out[8] = {1, 2, 3, 4, 5, 6, 7, 8}, in[8] = {0};
     struct IceTCommRequestStruct fake = {0x1234u, NULL};
     IceTCommRequest fake_ptr = &fake;
@@ -467,7 +467,7 @@ static void mpi_errors(void)
     TH_CHECK(fake_ptr == &fake, "foreign request was touched");
     TH_CHECK_INT(icetCommWaitany(1, &fake_ptr), -1);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     end(context);
 }
 

@@ -34,7 +34,7 @@ static void set_state(IceTEnum mode, IceTEnum color, IceTEnum depth)
 static void diag_off(void) { icetDiagnostics(ICET_DIAG_OFF); }
 static void diag_on(void)
 {
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
 }
 
 /* The header and (if run_pixels >= 0) the run (run_pixels, 0) of a cleared

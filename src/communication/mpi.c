@@ -16,7 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#define ICET_MPI_REQUEST_MAGIC_NUMBER ((IceTEnum)0xD7168B00)
+#define ICET_MPI_REQUEST_MAGIC_NUMBER ((IceTEnum)0xD7168B00u)
 
 /* A request is one allocation: the public header, then the MPI handle that
  * internals points to. */
@@ -415,7 +415,8 @@ static IceTCommunicator wrap_mpi_comm(MPI_Comm mpi_comm)
     return comm;
 }
 
-IceTCommunicator icetCreateMPICommunicator(MPI_Comm mpi_comm)
+IceTCommunicator
+icetCreateMPICommunicator(MPI_Comm mpi_comm)
 {
     MPI_Comm private_comm;
     IceTCommunicator comm;
@@ -429,7 +430,8 @@ IceTCommunicator icetCreateMPICommunicator(MPI_Comm mpi_comm)
     return comm;
 }
 
-void icetDestroyMPICommunicator(IceTCommunicator comm)
+void
+icetDestroyMPICommunicator(IceTCommunicator comm)
 {
     if (comm != ICET_COMM_NULL) comm->Destroy(comm);
 }

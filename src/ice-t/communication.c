@@ -27,12 +27,12 @@ static int fits_int(IceTInt64 value)
 
 static IceTCommunicator current_comm(const char *fn)
 {
-    IceTCommunicator comm = icetGetCommunicator();
-    if (comm == ICET_COMM_NULL) {
+    IceTCommunicator self = icetGetCommunicator();
+    if (self == ICET_COMM_NULL) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s: the context has no communicator", fn);
     }
-    return comm;
+    return self;
 }
 
 /* Bytes per element, or 0 after raising ICET_INVALID_ENUM. */
@@ -72,10 +72,10 @@ static int check_count(IceTSizeType count, const char *fn)
     return 1;
 }
 
-static int check_rank(IceTCommunicator comm, int rank, const char *what,
+static int check_rank(IceTCommunicator self, int rank, const char *what,
                       const char *fn)
 {
-    int size = comm->Comm_size(comm);
+    int size = self->Comm_size(self);
     if (rank < 0 || rank >= size) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: %s %d outside 0..%d", fn,
                        what, rank, size - 1);
@@ -105,7 +105,7 @@ static int check_buffer(const void *buf, IceTSizeType count, const char *what,
 
 /* The common checks of a point-to-point call; returns the element size or 0
  * if the call must not proceed. */
-static int check_p2p(IceTCommunicator comm, const void *buf,
+static int check_p2p(IceTCommunicator self, const void *buf,
                      IceTSizeType count, IceTEnum type, int peer,
                      const char *peer_name, int tag, const char *fn)
 {
@@ -113,7 +113,7 @@ static int check_p2p(IceTCommunicator comm, const void *buf,
     if (size == 0) return 0;
     if (!check_count(count, fn)) return 0;
     if (!check_buffer(buf, count, "buffer", fn)) return 0;
-    if (!check_rank(comm, peer, peer_name, fn)) return 0;
+    if (!check_rank(self, peer, peer_name, fn)) return 0;
     if (!check_tag(tag, fn)) return 0;
     return size;
 }
@@ -134,20 +134,21 @@ static void add_bytes_sent(IceTInt64 bytes)
 
 IceTCommunicator icetCommDuplicate(void)
 {
-    IceTCommunicator comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return ICET_COMM_NULL;
-    return comm->Duplicate(comm);
+    IceTCommunicator self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return ICET_COMM_NULL;
+    return self->Duplicate(self);
 }
 
-IceTCommunicator icetCommSubset(int count, const IceTInt32 *ranks)
+IceTCommunicator
+icetCommSubset(int count, const IceTInt32 *ranks)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     IceTCommunicator result = ICET_COMM_NULL;
     unsigned char *seen;
     int size, i;
 
-    if (comm == ICET_COMM_NULL) return ICET_COMM_NULL;
-    size = comm->Comm_size(comm);
+    if (self == ICET_COMM_NULL) return ICET_COMM_NULL;
+    size = self->Comm_size(self);
     if (count < 0 || count > size) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "%s: count %d outside 0..%d", __func__, count, size);
@@ -175,38 +176,38 @@ IceTCommunicator icetCommSubset(int count, const IceTInt32 *ranks)
         seen[ranks[i]] = 1;
     }
     free(seen);
-    if (i == count) result = comm->Subset(comm, count, ranks);
+    if (i == count) result = self->Subset(self, count, ranks);
     return result;
 }
 
 void icetCommBarrier(void)
 {
-    IceTCommunicator comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return;
-    comm->Barrier(comm);
+    IceTCommunicator self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return;
+    self->Barrier(self);
 }
 
 void icetCommSend(const void *buf, IceTSizeType count, IceTEnum datatype,
                   int dest, int tag)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int size;
-    if (comm == ICET_COMM_NULL) return;
-    size = check_p2p(comm, buf, count, datatype, dest, "dest", tag, __func__);
+    if (self == ICET_COMM_NULL) return;
+    size = check_p2p(self, buf, count, datatype, dest, "dest", tag, __func__);
     if (size == 0) return;
     add_bytes_sent((IceTInt64)count * size);
-    comm->Send(comm, buf, (int)count, datatype, dest, tag);
+    self->Send(self, buf, (int)count, datatype, dest, tag);
 }
 
 void icetCommRecv(void *buf, IceTSizeType count, IceTEnum datatype, int src,
                   int tag)
 {
-    IceTCommunicator comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return;
-    if (!check_p2p(comm, buf, count, datatype, src, "src", tag, __func__)) {
+    IceTCommunicator self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return;
+    if (!check_p2p(self, buf, count, datatype, src, "src", tag, __func__)) {
         return;
     }
-    comm->Recv(comm, buf, (int)count, datatype, src, tag);
+    self->Recv(self, buf, (int)count, datatype, src, tag);
 }
 
 void icetCommSendrecv(const void *sendbuf, IceTSizeType sendcount,
@@ -214,19 +215,20 @@ void icetCommSendrecv(const void *sendbuf, IceTSizeType sendcount,
                       IceTSizeType recvcount, IceTEnum recvtype, int src,
                       int recvtag)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int size;
-    if (comm == ICET_COMM_NULL) return;
-    size = check_p2p(comm, sendbuf, sendcount, sendtype, dest, "dest", sendtag,
+    if (self == ICET_COMM_NULL) return;
+    size = check_p2p(self, sendbuf, sendcount, sendtype, dest, "dest", sendtag,
                      __func__);
     if (size == 0) return;
-    if (!check_p2p(comm, recvbuf, recvcount, recvtype, src, "src", recvtag,
+    if (!check_p2p(self, recvbuf, recvcount, recvtype, src, "src", recvtag,
                    __func__)) {
         return;
     }
     add_bytes_sent((IceTInt64)sendcount * size);
-    comm->Sendrecv(comm, sendbuf, (int)sendcount, sendtype, dest, sendtag,
-                   recvbuf, (int)recvcount, recvtype, src, recvtag);
+    self->Sendrecv(self, sendbuf, (int)sendcount, sendtype, dest, sendtag,
+                   recvbuf, (int)recvcount, recvtype,
+                   src, recvtag);
 }
 
 /* Checks shared by the collectives; returns the element size or 0. */
@@ -251,15 +253,15 @@ static int check_collective(const void *sendbuf, IceTSizeType sendcount,
 void icetCommGather(const void *sendbuf, IceTSizeType sendcount,
                     IceTEnum datatype, void *recvbuf, int root)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int size;
-    if (comm == ICET_COMM_NULL) return;
-    if (!check_rank(comm, root, "root", __func__)) return;
+    if (self == ICET_COMM_NULL) return;
+    if (!check_rank(self, root, "root", __func__)) return;
     size = check_collective(sendbuf, sendcount, datatype, recvbuf,
-                            comm->Comm_rank(comm) == root, __func__);
+                            self->Comm_rank(self) == root, __func__);
     if (size == 0) return;
     add_bytes_sent((IceTInt64)sendcount * size);
-    comm->Gather(comm, sendbuf, (int)sendcount, datatype, recvbuf, root);
+    self->Gather(self, sendbuf, (int)sendcount, datatype, recvbuf, root);
 }
 
 /* Copies IceTSizeType counts or offsets into an int state buffer, checking
@@ -286,13 +288,13 @@ void icetCommGatherv(const void *sendbuf, IceTSizeType sendcount,
                      const IceTSizeType *recvcounts,
                      const IceTSizeType *recvoffsets, int root)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     const int *counts = NULL, *offsets = NULL;
     int size, nprocs, rank, in_place, i;
-    if (comm == ICET_COMM_NULL) return;
-    if (!check_rank(comm, root, "root", __func__)) return;
-    nprocs = comm->Comm_size(comm);
-    rank = comm->Comm_rank(comm);
+    if (self == ICET_COMM_NULL) return;
+    if (!check_rank(self, root, "root", __func__)) return;
+    nprocs = self->Comm_size(self);
+    rank = self->Comm_rank(self);
     in_place = (sendbuf == ICET_IN_PLACE_COLLECT);
     size = check_collective(sendbuf, sendcount, datatype, recvbuf,
                             rank == root, __func__);
@@ -323,78 +325,80 @@ void icetCommGatherv(const void *sendbuf, IceTSizeType sendcount,
         }
     }
     add_bytes_sent((IceTInt64)sendcount * size);
-    comm->Gatherv(comm, sendbuf, (int)sendcount, datatype, recvbuf, counts,
+    self->Gatherv(self, sendbuf, (int)sendcount, datatype, recvbuf, counts,
                   offsets, root);
 }
 
 void icetCommAllgather(const void *sendbuf, IceTSizeType sendcount,
                        IceTEnum type, void *recvbuf)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int size;
-    if (comm == ICET_COMM_NULL) return;
+    if (self == ICET_COMM_NULL) return;
     size = check_collective(sendbuf, sendcount, type, recvbuf, 1,
                             __func__);
     if (size == 0) return;
     add_bytes_sent((IceTInt64)sendcount * size);
-    comm->Allgather(comm, sendbuf, (int)sendcount, type, recvbuf);
+    self->Allgather(self, sendbuf, (int)sendcount, type, recvbuf);
 }
 
 void icetCommAlltoall(const void *sendbuf, IceTSizeType sendcount,
                       IceTEnum type, void *recvbuf)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int size;
-    if (comm == ICET_COMM_NULL) return;
+    if (self == ICET_COMM_NULL) return;
     size = check_collective(sendbuf, sendcount, type, recvbuf, 1,
                             __func__);
     if (size == 0) return;
-    add_bytes_sent((IceTInt64)sendcount * size * comm->Comm_size(comm));
-    comm->Alltoall(comm, sendbuf, (int)sendcount, type, recvbuf);
+    add_bytes_sent((IceTInt64)sendcount * size * self->Comm_size(self));
+    self->Alltoall(self, sendbuf, (int)sendcount, type, recvbuf);
 }
 
 IceTCommRequest icetCommIsend(const void *buf, IceTSizeType count,
                               IceTEnum datatype, int dest, int tag)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int size;
-    if (comm == ICET_COMM_NULL) return ICET_COMM_REQUEST_NULL;
-    size = check_p2p(comm, buf, count, datatype, dest, "dest", tag, __func__);
+    if (self == ICET_COMM_NULL) return ICET_COMM_REQUEST_NULL;
+    size = check_p2p(self, buf, count, datatype, dest, "dest", tag, __func__);
     if (size == 0) return ICET_COMM_REQUEST_NULL;
     add_bytes_sent((IceTInt64)count * size);
-    return comm->Isend(comm, buf, (int)count, datatype, dest, tag);
+    return self->Isend(self, buf, (int)count, datatype, dest, tag);
 }
 
 IceTCommRequest icetCommIrecv(void *buf, IceTSizeType count,
                               IceTEnum datatype, int src, int tag)
 {
-    IceTCommunicator comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return ICET_COMM_REQUEST_NULL;
-    if (!check_p2p(comm, buf, count, datatype, src, "src", tag, __func__)) {
+    IceTCommunicator self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return ICET_COMM_REQUEST_NULL;
+    if (!check_p2p(self, buf, count, datatype, src, "src", tag, __func__)) {
         return ICET_COMM_REQUEST_NULL;
     }
-    return comm->Irecv(comm, buf, (int)count, datatype, src, tag);
+    return self->Irecv(self, buf, (int)count, datatype, src, tag);
 }
 
-void icetCommWait(IceTCommRequest *request)
+void
+icetCommWait(IceTCommRequest *request)
 {
-    IceTCommunicator comm;
+    IceTCommunicator self;
     if (request == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: request pointer is NULL",
                        __func__);
         return;
     }
     if (*request == ICET_COMM_REQUEST_NULL) return;
-    comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return;
-    comm->Wait(comm, request);
+    self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return;
+    self->Wait(self, request);
 }
 
-int icetCommWaitany(int count, IceTCommRequest *array_of_requests)
+int
+icetCommWaitany(int count, IceTCommRequest *array_of_requests)
 {
-    IceTCommunicator comm = current_comm(__func__);
+    IceTCommunicator self = current_comm(__func__);
     int i;
-    if (comm == ICET_COMM_NULL) return -1;
+    if (self == ICET_COMM_NULL) return -1;
     if (count < 0) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: negative count %d", __func__,
                        count);
@@ -409,10 +413,11 @@ int icetCommWaitany(int count, IceTCommRequest *array_of_requests)
         if (array_of_requests[i] != ICET_COMM_REQUEST_NULL) break;
     }
     if (i == count) return -1;
-    return comm->Waitany(comm, count, array_of_requests);
+    return self->Waitany(self, count, array_of_requests);
 }
 
-void icetCommWaitall(int count, IceTCommRequest *array_of_requests)
+void
+icetCommWaitall(int count, IceTCommRequest *array_of_requests)
 {
     int i;
     if (count < 0) {
@@ -429,16 +434,16 @@ void icetCommWaitall(int count, IceTCommRequest *array_of_requests)
 
 int icetCommSize(void)
 {
-    IceTCommunicator comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return 0;
-    return comm->Comm_size(comm);
+    IceTCommunicator self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return 0;
+    return self->Comm_size(self);
 }
 
 int icetCommRank(void)
 {
-    IceTCommunicator comm = current_comm(__func__);
-    if (comm == ICET_COMM_NULL) return -1;
-    return comm->Comm_rank(comm);
+    IceTCommunicator self = current_comm(__func__);
+    if (self == ICET_COMM_NULL) return -1;
+    return self->Comm_rank(self);
 }
 
 int icetFindRankInGroup(const int *group, IceTSizeType group_size,

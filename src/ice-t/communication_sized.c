@@ -134,7 +134,7 @@ static int check_recv_args(int src, int tag, IceTSizeType max_bytes,
 
 static IceTCommunicator sized_comm(const char *fn)
 {
-    IceTCommunicator comm = icetGetCommunicator();
+    IceTCommunicator comm = icetGetCommunicator(); /* may be NULL */
     if (comm == ICET_COMM_NULL) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s: the context has no communicator", fn);

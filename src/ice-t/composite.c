@@ -327,7 +327,8 @@ void icetComposite(IceTImage destBuffer,
 
 /* ---- Sparse into full --------------------------------------------------- */
 
-void icetCompressedSubComposite(IceTImage destBuffer,
+void
+icetCompressedSubComposite(IceTImage destBuffer,
                                 IceTSizeType offset,
                                 const IceTSparseImage srcBuffer,
                                 int srcOnTop)
@@ -415,7 +416,8 @@ void icetCompressedSubComposite(IceTImage destBuffer,
     }
 }
 
-void icetCompressedComposite(IceTImage destBuffer,
+void
+icetCompressedComposite(IceTImage destBuffer,
                              const IceTSparseImage srcBuffer,
                              int srcOnTop)
 {
@@ -435,7 +437,8 @@ void icetCompressedComposite(IceTImage destBuffer,
 
 /* ---- Sparse with sparse ------------------------------------------------- */
 
-void icetCompressedCompressedComposite(const IceTSparseImage front_buffer,
+void
+icetCompressedCompressedComposite(const IceTSparseImage front_buffer,
                                        const IceTSparseImage back_buffer,
                                        IceTSparseImage dest_buffer)
 {

@@ -165,7 +165,8 @@ static IceTBoolean icetImageUsable(const IceTImage image, const char *who)
 
 /* ---- Public ------------------------------------------------------------- */
 
-void icetCompressImage(const IceTImage image,
+void
+icetCompressImage(const IceTImage image,
                        IceTSparseImage compressed_image)
 {
     IceTCompressWalk walk;
@@ -188,7 +189,8 @@ void icetCompressImage(const IceTImage image,
     icetTimingCompressEnd();
 }
 
-void icetCompressSubImage(const IceTImage image,
+void
+icetCompressSubImage(const IceTImage image,
                           IceTSizeType offset,
                           IceTSizeType pixels,
                           IceTSparseImage compressed_image)
@@ -223,7 +225,8 @@ void icetCompressSubImage(const IceTImage image,
     icetTimingCompressEnd();
 }
 
-void icetCompressImageRegion(const IceTImage source_image,
+void
+icetCompressImageRegion(const IceTImage source_image,
                              IceTInt *source_viewport,
                              IceTInt *target_viewport,
                              IceTSizeType width,

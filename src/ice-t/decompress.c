@@ -248,14 +248,16 @@ static void icetDecompressWhole(const IceTSparseImage compressed_image,
 
 /* ---- Public ------------------------------------------------------------- */
 
-void icetDecompressImage(const IceTSparseImage compressed_image,
+void
+icetDecompressImage(const IceTSparseImage compressed_image,
                          IceTImage image)
 {
     icetDecompressWhole(compressed_image, image, ICET_FALSE,
                         "icetDecompressImage");
 }
 
-void icetDecompressSubImage(const IceTSparseImage compressed_image,
+void
+icetDecompressSubImage(const IceTSparseImage compressed_image,
                             IceTSizeType offset,
                             IceTImage image)
 {
@@ -271,7 +273,8 @@ void icetDecompressImageCorrectBackground(
                         "icetDecompressImageCorrectBackground");
 }
 
-void icetDecompressSubImageCorrectBackground(
+void
+icetDecompressSubImageCorrectBackground(
                                 const IceTSparseImage compressed_image,
                                 IceTSizeType offset,
                                 IceTImage image)

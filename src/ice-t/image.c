@@ -55,43 +55,51 @@ IceTImage icetImageNull(void)
     return image;
 }
 
-IceTBoolean icetImageIsNull(const IceTImage image)
+IceTBoolean
+icetImageIsNull(const IceTImage image)
 {
     return image.opaque_internals == NULL;
 }
 
-IceTEnum icetImageGetColorFormat(const IceTImage image)
+IceTEnum
+icetImageGetColorFormat(const IceTImage image)
 {
     if (icetImageIsNull(image)) return ICET_IMAGE_COLOR_NONE;
     return (IceTEnum)icetImageHeaderConst(image)[ICET_IMAGE_COLOR_FORMAT_INDEX];
 }
 
-IceTEnum icetImageGetDepthFormat(const IceTImage image)
+IceTEnum
+icetImageGetDepthFormat(const IceTImage image)
 {
     if (icetImageIsNull(image)) return ICET_IMAGE_DEPTH_NONE;
     return (IceTEnum)icetImageHeaderConst(image)[ICET_IMAGE_DEPTH_FORMAT_INDEX];
 }
 
-IceTSizeType icetImageGetWidth(const IceTImage image)
+IceTSizeType
+icetImageGetWidth(const IceTImage image)
 {
     if (icetImageIsNull(image)) return 0;
     return icetImageHeaderConst(image)[ICET_IMAGE_WIDTH_INDEX];
 }
 
-IceTSizeType icetImageGetHeight(const IceTImage image)
+IceTSizeType
+icetImageGetHeight(const IceTImage image)
 {
     if (icetImageIsNull(image)) return 0;
     return icetImageHeaderConst(image)[ICET_IMAGE_HEIGHT_INDEX];
 }
 
-IceTSizeType icetImageGetNumPixels(const IceTImage image)
+IceTSizeType
+icetImageGetNumPixels(const IceTImage image)
 {
     return icetImageGetWidth(image)*icetImageGetHeight(image);
 }
 
-IceTBoolean icetImageEqual(const IceTImage image1, const IceTImage image2)
+IceTBoolean
+icetImageEqual(const IceTImage image1, const IceTImage image2)
 {
-    return image1.opaque_internals == image2.opaque_internals;
+    return (image1.opaque_internals == image2.opaque_internals)
+        ? ICET_TRUE : ICET_FALSE;
 }
 
 /* ---- Pixel data accessors ---------------------------------------------- */
@@ -127,7 +135,8 @@ static IceTBoolean writable(const IceTImage image)
     return ICET_TRUE;
 }
 
-const IceTVoid *icetImageGetColorConstVoid(const IceTImage image,
+const IceTVoid *
+icetImageGetColorConstVoid(const IceTImage image,
                                            IceTSizeType *pixel_size)
 {
     if (pixel_size) {
@@ -137,7 +146,8 @@ const IceTVoid *icetImageGetColorConstVoid(const IceTImage image,
     return color_data(image);
 }
 
-const IceTVoid *icetImageGetDepthConstVoid(const IceTImage image,
+const IceTVoid *
+icetImageGetDepthConstVoid(const IceTImage image,
                                            IceTSizeType *pixel_size)
 {
     if (pixel_size) {
@@ -147,7 +157,8 @@ const IceTVoid *icetImageGetDepthConstVoid(const IceTImage image,
     return depth_data(image);
 }
 
-IceTVoid *icetImageGetColorVoid(IceTImage image, IceTSizeType *pixel_size)
+IceTVoid *
+icetImageGetColorVoid(IceTImage image, IceTSizeType *pixel_size)
 {
     const IceTVoid *data = icetImageGetColorConstVoid(image, pixel_size);
     if (data == NULL || !writable(image)) return NULL;
@@ -155,7 +166,8 @@ IceTVoid *icetImageGetColorVoid(IceTImage image, IceTSizeType *pixel_size)
     return (IceTVoid *)data;
 }
 
-IceTVoid *icetImageGetDepthVoid(IceTImage image, IceTSizeType *pixel_size)
+IceTVoid *
+icetImageGetDepthVoid(IceTImage image, IceTSizeType *pixel_size)
 {
     const IceTVoid *data = icetImageGetDepthConstVoid(image, pixel_size);
     if (data == NULL || !writable(image)) return NULL;
@@ -190,49 +202,57 @@ static IceTBoolean has_depth_float(const IceTImage image)
     return ICET_TRUE;
 }
 
-IceTUByte *icetImageGetColorub(IceTImage image)
+IceTUByte *
+icetImageGetColorub(IceTImage image)
 {
     if (!has_color_format(image, ICET_FALSE)) return NULL;
     return (IceTUByte *)icetImageGetColorVoid(image, NULL);
 }
 
-IceTUInt *icetImageGetColorui(IceTImage image)
+IceTUInt *
+icetImageGetColorui(IceTImage image)
 {
     if (!has_color_format(image, ICET_FALSE)) return NULL;
     return (IceTUInt *)icetImageGetColorVoid(image, NULL);
 }
 
-IceTFloat *icetImageGetColorf(IceTImage image)
+IceTFloat *
+icetImageGetColorf(IceTImage image)
 {
     if (!has_color_format(image, ICET_TRUE)) return NULL;
     return (IceTFloat *)icetImageGetColorVoid(image, NULL);
 }
 
-IceTFloat *icetImageGetDepthf(IceTImage image)
+IceTFloat *
+icetImageGetDepthf(IceTImage image)
 {
     if (!has_depth_float(image)) return NULL;
     return (IceTFloat *)icetImageGetDepthVoid(image, NULL);
 }
 
-const IceTUByte *icetImageGetColorcub(const IceTImage image)
+const IceTUByte *
+icetImageGetColorcub(const IceTImage image)
 {
     if (!has_color_format(image, ICET_FALSE)) return NULL;
     return (const IceTUByte *)icetImageGetColorConstVoid(image, NULL);
 }
 
-const IceTUInt *icetImageGetColorcui(const IceTImage image)
+const IceTUInt *
+icetImageGetColorcui(const IceTImage image)
 {
     if (!has_color_format(image, ICET_FALSE)) return NULL;
     return (const IceTUInt *)icetImageGetColorConstVoid(image, NULL);
 }
 
-const IceTFloat *icetImageGetColorcf(const IceTImage image)
+const IceTFloat *
+icetImageGetColorcf(const IceTImage image)
 {
     if (!has_color_format(image, ICET_TRUE)) return NULL;
     return (const IceTFloat *)icetImageGetColorConstVoid(image, NULL);
 }
 
-const IceTFloat *icetImageGetDepthcf(const IceTImage image)
+const IceTFloat *
+icetImageGetDepthcf(const IceTImage image)
 {
     if (!has_depth_float(image)) return NULL;
     return (const IceTFloat *)icetImageGetDepthConstVoid(image, NULL);
@@ -240,7 +260,8 @@ const IceTFloat *icetImageGetDepthcf(const IceTImage image)
 
 /* ---- Buffers ------------------------------------------------------------ */
 
-IceTSizeType icetImageBufferSizeType(IceTEnum color_format,
+IceTSizeType
+icetImageBufferSizeType(IceTEnum color_format,
                                      IceTEnum depth_format,
                                      IceTSizeType width,
                                      IceTSizeType height)
@@ -273,7 +294,8 @@ IceTSizeType icetImageBufferSizeType(IceTEnum color_format,
     return (IceTSizeType)bytes;
 }
 
-IceTSizeType icetImageBufferSize(IceTSizeType width, IceTSizeType height)
+IceTSizeType
+icetImageBufferSize(IceTSizeType width, IceTSizeType height)
 {
     IceTEnum color_format, depth_format;
     icetImageStateFormats(&color_format, &depth_format);
@@ -319,7 +341,8 @@ static IceTInt *write_header(IceTVoid *buffer,
     return header;
 }
 
-IceTImage icetImageAssignBuffer(IceTVoid *buffer,
+IceTImage
+icetImageAssignBuffer(IceTVoid *buffer,
                                 IceTSizeType width,
                                 IceTSizeType height)
 {
@@ -329,7 +352,8 @@ IceTImage icetImageAssignBuffer(IceTVoid *buffer,
     return image;
 }
 
-IceTImage icetGetStateBufferImage(IceTEnum pname,
+IceTImage
+icetGetStateBufferImage(IceTEnum pname,
                                   IceTSizeType width,
                                   IceTSizeType height)
 {
@@ -339,13 +363,15 @@ IceTImage icetGetStateBufferImage(IceTEnum pname,
                                  width, height);
 }
 
-IceTSizeType icetImagePointerBufferSize(void)
+IceTSizeType
+icetImagePointerBufferSize(void)
 {
     return ICET_IMAGE_POINTER_DEPTH_OFFSET
         + (IceTSizeType)sizeof(const IceTVoid *);
 }
 
-IceTImage icetImagePointerAssignBuffer(IceTVoid *buffer,
+IceTImage
+icetImagePointerAssignBuffer(IceTVoid *buffer,
                                        IceTSizeType width,
                                        IceTSizeType height,
                                        const IceTVoid *color_buf,
@@ -382,7 +408,8 @@ IceTImage icetImagePointerAssignBuffer(IceTVoid *buffer,
     return image;
 }
 
-IceTImage icetGetStatePointerImage(IceTEnum pname,
+IceTImage
+icetGetStatePointerImage(IceTEnum pname,
                                    IceTSizeType width,
                                    IceTSizeType height,
                                    const IceTVoid *color_buffer,
@@ -395,7 +422,8 @@ IceTImage icetGetStatePointerImage(IceTEnum pname,
 
 /* ---- Header changes ------------------------------------------------------ */
 
-void icetImageSetDimensions(IceTImage image,
+void
+icetImageSetDimensions(IceTImage image,
                             IceTSizeType width,
                             IceTSizeType height)
 {
@@ -441,7 +469,8 @@ static void update_byte_size(IceTImage image)
         (IceTInt64)icetImageGetNumPixels(image));
 }
 
-void icetImageAdjustForOutput(IceTImage image)
+void
+icetImageAdjustForOutput(IceTImage image)
 {
     IceTInt *header = icetImageHeader(image);
     if (header == NULL) return;
@@ -460,7 +489,8 @@ void icetImageAdjustForOutput(IceTImage image)
  * format back.  The buffer must have been made for the current formats
  * (as every state buffer image is); a different colour format means it was
  * not, and is refused. */
-void icetImageAdjustForInput(IceTImage image)
+void
+icetImageAdjustForInput(IceTImage image)
 {
     IceTInt *header = icetImageHeader(image);
     IceTEnum color_format, depth_format;
@@ -518,7 +548,8 @@ static IceTBoolean header_valid(const IceTInt *header,
         && (buffer_bytes < 0 || bytes <= buffer_bytes);
 }
 
-IceTImage icetRetrieveStateImage(IceTEnum pname)
+IceTImage
+icetRetrieveStateImage(IceTEnum pname)
 {
     IceTImage image = icetImageNull();
     IceTSizeType bytes;
@@ -541,7 +572,8 @@ IceTImage icetRetrieveStateImage(IceTEnum pname)
     return image;
 }
 
-void icetImagePackageForSend(IceTImage image,
+void
+icetImagePackageForSend(IceTImage image,
                              IceTVoid **buffer,
                              IceTSizeType *size)
 {
@@ -567,7 +599,8 @@ void icetImagePackageForSend(IceTImage image,
 /* The receiver's buffer holds exactly the image, so the pixel capacity
  * (field 5) becomes the received pixel count; the sender's means nothing
  * here.  The buffer is only written once it is known to be valid. */
-IceTImage icetImageUnpackageFromReceive(IceTVoid *buffer)
+IceTImage
+icetImageUnpackageFromReceive(IceTVoid *buffer)
 {
     IceTImage image;
     IceTInt header[ICET_IMAGE_DATA_START_INDEX];

@@ -36,21 +36,22 @@ static const IceTVoid *color_source(const IceTImage image,
         icetRaiseError(ICET_INVALID_VALUE, "NULL colour buffer.");
         return NULL;
     }
-    return icetImageGetColorConstVoid(image, NULL);
+    return icetImageGetColorConstVoid(image, NULL /* size unused */);
 }
 
-void icetImageCopyColorub(const IceTImage image,
+void
+icetImageCopyColorub(const IceTImage image,
                           IceTUByte *color_buffer,
-                          IceTEnum color_format)
+                          IceTEnum cformat)
 {
     IceTSizeType n = icetImageGetNumPixels(image), i;
     IceTEnum in_format;
     const IceTVoid *in;
 
-    if (color_format != ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    if (cformat != ICET_IMAGE_COLOR_RGBA_UBYTE) {
         icetRaiseError(ICET_INVALID_ENUM,
                        "Colour format 0x%X is not RGBA_UBYTE.",
-                       (unsigned)color_format);
+                       (unsigned)cformat);
         return;
     }
     in = color_source(image, &in_format, color_buffer);
@@ -72,25 +73,26 @@ void icetImageCopyColorub(const IceTImage image,
     }
 }
 
-void icetImageCopyColorf(const IceTImage image,
+void
+icetImageCopyColorf(const IceTImage image,
                          IceTFloat *color_buffer,
-                         IceTEnum color_format)
+                         IceTEnum cformat)
 {
     IceTSizeType n = icetImageGetNumPixels(image), i;
     IceTEnum in_format;
     const IceTVoid *in;
-    IceTBoolean out_rgba = color_format == ICET_IMAGE_COLOR_RGBA_FLOAT;
+    IceTBoolean out_rgba = cformat == ICET_IMAGE_COLOR_RGBA_FLOAT;
 
-    if (!out_rgba && color_format != ICET_IMAGE_COLOR_RGB_FLOAT) {
+    if (!out_rgba && cformat != ICET_IMAGE_COLOR_RGB_FLOAT) {
         icetRaiseError(ICET_INVALID_ENUM,
                        "Colour format 0x%X is not a float format.",
-                       (unsigned)color_format);
+                       (unsigned)cformat);
         return;
     }
     in = color_source(image, &in_format, color_buffer);
     if (in == NULL) return;
 
-    if (in_format == color_format) {
+    if (in_format == cformat) {
         memcpy(color_buffer, in,
                (size_t)n*(size_t)icetColorFormatBytes(in_format));
     } else if (in_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
@@ -120,14 +122,15 @@ void icetImageCopyColorf(const IceTImage image,
     }
 }
 
-void icetImageCopyDepthf(const IceTImage image,
+void
+icetImageCopyDepthf(const IceTImage image,
                          IceTFloat *depth_buffer,
-                         IceTEnum depth_format)
+                         IceTEnum dformat)
 {
-    if (depth_format != ICET_IMAGE_DEPTH_FLOAT) {
+    if (dformat != ICET_IMAGE_DEPTH_FLOAT) {
         icetRaiseError(ICET_INVALID_ENUM,
                        "Depth format 0x%X is not DEPTH_FLOAT.",
-                       (unsigned)depth_format);
+                       (unsigned)dformat);
         return;
     }
     if (icetImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT) {

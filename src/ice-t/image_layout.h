@@ -32,15 +32,15 @@
 #define ICET_IMAGE_DEPTH_FORMAT_INDEX       2
 #define ICET_IMAGE_WIDTH_INDEX              3
 #define ICET_IMAGE_HEIGHT_INDEX             4
-#define ICET_IMAGE_MAX_NUM_PIXELS_INDEX     5
-#define ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX 6
+#define ICET_IMAGE_MAX_NUM_PIXELS_INDEX     (5)
+#define ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX (6)
 #define ICET_IMAGE_DATA_START_INDEX         7
 
 #define ICET_IMAGE_HEADER_BYTES \
     ((IceTSizeType)(ICET_IMAGE_DATA_START_INDEX*sizeof(IceTInt)))
 
 /* The counts at the head of every run of a sparse image. */
-typedef IceTUnsignedInt32 IceTRunLengthType;
+typedef IceTUnsignedInt32  IceTRunLengthType; /* always 4 bytes */
 
 /* Header access.  The header is IceTInt-aligned in every buffer IceT makes. */
 static inline IceTInt *icetImageHeader(IceTImage image)
@@ -66,7 +66,7 @@ static inline const IceTInt *icetSparseImageHeaderConst(
 static inline IceTSizeType icetColorFormatBytes(IceTEnum format)
 {
     switch (format) {
-      case ICET_IMAGE_COLOR_RGBA_UBYTE: return 4;
+      case ICET_IMAGE_COLOR_RGBA_UBYTE: return 4;  /* bytes R, G, B, A */
       case ICET_IMAGE_COLOR_RGBA_FLOAT: return 16;
       case ICET_IMAGE_COLOR_RGB_FLOAT:  return 12;
       default:                          return 0;

@@ -42,21 +42,21 @@ static void fill_pixels(IceTImage image,
                         IceTSizeType count,
                         const background_t *bg)
 {
-    IceTEnum color_format = icetImageGetColorFormat(image);
+    IceTEnum cformat = icetImageGetColorFormat(image);
     IceTSizeType i;
 
     if (count <= 0) return;
-    if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    if (cformat == ICET_IMAGE_COLOR_RGBA_UBYTE) {
         IceTUByte *c = (IceTUByte *)icetImageGetColorVoid(image, NULL) + 4*first;
         for (i = 0; i < count; i++) memcpy(c + 4*i, bg->ub, 4);
-    } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+    } else if (cformat == ICET_IMAGE_COLOR_RGBA_FLOAT) {
         IceTFloat *c = (IceTFloat *)icetImageGetColorVoid(image, NULL) + 4*first;
         for (i = 0; i < count; i++) memcpy(c + 4*i, bg->f, 4*sizeof(IceTFloat));
-    } else if (color_format == ICET_IMAGE_COLOR_RGB_FLOAT) {
+    } else if (cformat == ICET_IMAGE_COLOR_RGB_FLOAT) {
         IceTFloat *c = (IceTFloat *)icetImageGetColorVoid(image, NULL) + 3*first;
         for (i = 0; i < count; i++) memcpy(c + 3*i, bg->f, 3*sizeof(IceTFloat));
     }
-    if (icetImageGetDepthFormat(image) == ICET_IMAGE_DEPTH_FLOAT) {
+    if (ICET_IMAGE_DEPTH_FLOAT == icetImageGetDepthFormat(image)) {
         IceTFloat *d = (IceTFloat *)icetImageGetDepthVoid(image, NULL) + first;
         for (i = 0; i < count; i++) d[i] = 1.0f;
     }
@@ -82,7 +82,8 @@ void icetClearImage(IceTImage image)
     fill_pixels(image, 0, icetImageGetNumPixels(image), &bg);
 }
 
-void icetClearImageTrueBackground(IceTImage image)
+void
+icetClearImageTrueBackground(IceTImage image)
 {
     background_t bg;
     if (!writable_nonnull(image)) return;
@@ -91,21 +92,22 @@ void icetClearImageTrueBackground(IceTImage image)
     fill_pixels(image, 0, icetImageGetNumPixels(image), &bg);
 }
 
-void icetImageCorrectBackground(IceTImage image)
+void
+icetImageCorrectBackground(IceTImage image)
 {
     background_t bg;
     IceTSizeType n, i;
-    IceTEnum color_format;
+    IceTEnum cformat;
 
     if (!writable_nonnull(image)) return;
     read_background(ICET_TRUE_BACKGROUND_COLOR,
                     ICET_TRUE_BACKGROUND_COLOR_WORD, &bg);
     n = icetImageGetNumPixels(image);
-    color_format = icetImageGetColorFormat(image);
-    if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    cformat = icetImageGetColorFormat(image);
+    if (cformat == ICET_IMAGE_COLOR_RGBA_UBYTE) {
         IceTUByte *c = (IceTUByte *)icetImageGetColorVoid(image, NULL);
         for (i = 0; i < n; i++, c += 4) ICET_BLEND_UBYTE(c, bg.ub, c);
-    } else if (color_format == ICET_IMAGE_COLOR_RGBA_FLOAT) {
+    } else if (cformat == ICET_IMAGE_COLOR_RGBA_FLOAT) {
         IceTFloat *c = (IceTFloat *)icetImageGetColorVoid(image, NULL);
         for (i = 0; i < n; i++, c += 4) ICET_BLEND_FLOAT(c, bg.f, c);
     }
@@ -178,7 +180,8 @@ static IceTBoolean viewport_inside(const IceTInt *vp, const IceTImage image)
         && (IceTInt64)vp[1] + vp[3] <= icetImageGetHeight(image);
 }
 
-void icetImageCopyRegion(const IceTImage in_image,
+void
+icetImageCopyRegion(const IceTImage in_image,
                          const IceTInt *in_viewport,
                          IceTImage out_image,
                          const IceTInt *out_viewport)
@@ -225,7 +228,8 @@ static IceTSizeType clamp_to(IceTInt64 v, IceTSizeType hi)
 }
 
 /* The region is clipped to the image; everything outside it is cleared. */
-void icetImageClearAroundRegion(IceTImage image, const IceTInt *region)
+void
+icetImageClearAroundRegion(IceTImage image, const IceTInt *region)
 {
     IceTSizeType width, height, x0, x1, y0, y1, row;
     background_t bg;

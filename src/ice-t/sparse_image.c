@@ -28,7 +28,8 @@ static IceTBoolean dimensions_valid(IceTSizeType width, IceTSizeType height)
         && (IceTInt64)width*(IceTInt64)height <= SIZE_TYPE_MAX;
 }
 
-IceTSizeType icetSparseImageBufferSizeType(IceTEnum color_format,
+IceTSizeType
+icetSparseImageBufferSizeType(IceTEnum color_format,
                                            IceTEnum depth_format,
                                            IceTSizeType width,
                                            IceTSizeType height)
@@ -62,60 +63,68 @@ IceTSizeType icetSparseImageBufferSizeType(IceTEnum color_format,
     return (IceTSizeType)bound;
 }
 
-IceTSizeType icetSparseImageBufferSize(IceTSizeType width, IceTSizeType height)
+IceTSizeType
+icetSparseImageBufferSize(IceTSizeType width, IceTSizeType height)
 {
-    IceTEnum color_format, depth_format;
-    icetImageStateFormats(&color_format, &depth_format);
-    return icetSparseImageBufferSizeType(color_format, depth_format,
-                                         width, height);
+    IceTEnum cformat, dformat;
+    icetImageStateFormats(&cformat, &dformat);
+    return icetSparseImageBufferSizeType(cformat, dformat, width, height);
 }
 
 /* ---- Null image, getters ----------------------------------------------- */
 
-IceTSparseImage icetSparseImageNull(void)
+IceTSparseImage
+icetSparseImageNull(void)
 {
     IceTSparseImage image;
     image.opaque_internals = NULL;
     return image;
 }
 
-IceTBoolean icetSparseImageIsNull(const IceTSparseImage image)
+IceTBoolean
+icetSparseImageIsNull(const IceTSparseImage image)
 {
     return image.opaque_internals == NULL;
 }
 
-IceTEnum icetSparseImageGetColorFormat(const IceTSparseImage image)
+IceTEnum
+icetSparseImageGetColorFormat(const IceTSparseImage image)
 {
     if (icetSparseImageIsNull(image)) return ICET_IMAGE_COLOR_NONE;
     return (IceTEnum)
         icetSparseImageHeaderConst(image)[ICET_IMAGE_COLOR_FORMAT_INDEX];
 }
 
-IceTEnum icetSparseImageGetDepthFormat(const IceTSparseImage image)
+IceTEnum
+icetSparseImageGetDepthFormat(const IceTSparseImage image)
 {
     if (icetSparseImageIsNull(image)) return ICET_IMAGE_DEPTH_NONE;
     return (IceTEnum)
         icetSparseImageHeaderConst(image)[ICET_IMAGE_DEPTH_FORMAT_INDEX];
 }
 
-IceTSizeType icetSparseImageGetWidth(const IceTSparseImage image)
+IceTSizeType
+icetSparseImageGetWidth(const IceTSparseImage image)
 {
     if (icetSparseImageIsNull(image)) return 0;
     return icetSparseImageHeaderConst(image)[ICET_IMAGE_WIDTH_INDEX];
 }
 
-IceTSizeType icetSparseImageGetHeight(const IceTSparseImage image)
+IceTSizeType
+icetSparseImageGetHeight(const IceTSparseImage image)
 {
     if (icetSparseImageIsNull(image)) return 0;
     return icetSparseImageHeaderConst(image)[ICET_IMAGE_HEIGHT_INDEX];
 }
 
-IceTSizeType icetSparseImageGetNumPixels(const IceTSparseImage image)
+IceTSizeType
+icetSparseImageGetNumPixels(const IceTSparseImage image)
 {
     return icetSparseImageGetWidth(image)*icetSparseImageGetHeight(image);
 }
 
-IceTSizeType icetSparseImageGetCompressedBufferSize(
+IceTSizeType
+icetSparseImageGetCompressedBufferSize(
                                                 const IceTSparseImage image)
 {
     if (icetSparseImageIsNull(image)) return 0;
@@ -123,15 +132,18 @@ IceTSizeType icetSparseImageGetCompressedBufferSize(
         [ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
 }
 
-IceTBoolean icetSparseImageEqual(const IceTSparseImage image1,
+IceTBoolean
+icetSparseImageEqual(const IceTSparseImage image1,
                                  const IceTSparseImage image2)
 {
-    return image1.opaque_internals == image2.opaque_internals;
+    return (image1.opaque_internals == image2.opaque_internals)
+        ? ICET_TRUE : ICET_FALSE;
 }
 
 /* ---- Creation and clearing ---------------------------------------------- */
 
-void icetClearSparseImage(IceTSparseImage image)
+void
+icetClearSparseImage(IceTSparseImage image)
 {
     IceTInt *header = icetSparseImageHeader(image);
     IceTRunLengthType run[2];
@@ -143,7 +155,8 @@ void icetClearSparseImage(IceTSparseImage image)
         ICET_SPARSE_IMAGE_CLEARED_BYTES;
 }
 
-IceTSparseImage icetSparseImageAssignBuffer(IceTVoid *buffer,
+IceTSparseImage
+icetSparseImageAssignBuffer(IceTVoid *buffer,
                                             IceTSizeType width,
                                             IceTSizeType height)
 {
@@ -172,7 +185,7 @@ IceTSparseImage icetSparseImageAssignBuffer(IceTVoid *buffer,
                        (int)width, (int)height);
         return image;
     }
-    header[ICET_IMAGE_MAGIC_NUM_INDEX] = ICET_SPARSE_IMAGE_MAGIC_NUM;
+    header[ICET_IMAGE_MAGIC_NUM_INDEX] = (IceTInt)ICET_SPARSE_IMAGE_MAGIC_NUM;
     header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
     header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)depth_format;
     header[ICET_IMAGE_WIDTH_INDEX] = width;
@@ -183,7 +196,8 @@ IceTSparseImage icetSparseImageAssignBuffer(IceTVoid *buffer,
     return image;
 }
 
-IceTSparseImage icetGetStateBufferSparseImage(IceTEnum pname,
+IceTSparseImage
+icetGetStateBufferSparseImage(IceTEnum pname,
                                               IceTSizeType width,
                                               IceTSizeType height)
 {
@@ -193,7 +207,8 @@ IceTSparseImage icetGetStateBufferSparseImage(IceTEnum pname,
                                        width, height);
 }
 
-void icetSparseImageSetDimensions(IceTSparseImage image,
+void
+icetSparseImageSetDimensions(IceTSparseImage image,
                                   IceTSizeType width,
                                   IceTSizeType height)
 {
@@ -219,7 +234,8 @@ void icetSparseImageSetDimensions(IceTSparseImage image,
 
 /* ---- Transfer ------------------------------------------------------------ */
 
-void icetSparseImagePackageForSend(IceTSparseImage image,
+void
+icetSparseImagePackageForSend(IceTSparseImage image,
                                    IceTVoid **buffer,
                                    IceTSizeType *size)
 {
@@ -263,7 +279,8 @@ static IceTBoolean runs_valid(const IceTByte *data,
  * between the header and the bound for its size.  The capacity (field 5)
  * becomes the received pixel count; the buffer is written only when the
  * image is valid. */
-IceTSparseImage icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
+IceTSparseImage
+icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
 {
     IceTSparseImage image = icetSparseImageNull();
     IceTInt header[ICET_IMAGE_DATA_START_INDEX];

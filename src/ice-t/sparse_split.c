@@ -69,7 +69,8 @@ static IceTBoolean icetSparseCopyRange(IceTSparseCursor *cursor,
 
 /* ---- Copy pixels -------------------------------------------------------- */
 
-void icetSparseImageCopyPixels(const IceTSparseImage in_image,
+void
+icetSparseImageCopyPixels(const IceTSparseImage in_image,
                                IceTSizeType in_offset,
                                IceTSizeType num_pixels,
                                IceTSparseImage out_image)
@@ -133,7 +134,8 @@ void icetSparseImageCopyPixels(const IceTSparseImage in_image,
 
 /* ---- Split -------------------------------------------------------------- */
 
-IceTSizeType icetSparseImageSplitPartitionNumPixels(
+IceTSizeType
+icetSparseImageSplitPartitionNumPixels(
                                         IceTSizeType input_num_pixels,
                                         IceTInt num_partitions,
                                         IceTInt eventual_num_partitions)
@@ -147,7 +149,8 @@ IceTSizeType icetSparseImageSplitPartitionNumPixels(
          + eventual_num_partitions/num_partitions;
 }
 
-void icetSparseImageSplit(const IceTSparseImage in_image,
+void
+icetSparseImageSplit(const IceTSparseImage in_image,
                           IceTSizeType in_image_offset,
                           IceTInt num_partitions,
                           IceTInt eventual_num_partitions,
@@ -258,7 +261,8 @@ static IceTSizeType icetInterlaceBlockSize(IceTSizeType o, IceTSizeType e,
     return n/e + (icetInterlaceIndex(o, e) < n%e ? 1 : 0);
 }
 
-IceTSizeType icetGetInterlaceOffset(IceTInt partition_index,
+IceTSizeType
+icetGetInterlaceOffset(IceTInt partition_index,
                                     IceTInt eventual_num_partitions,
                                     IceTSizeType original_image_size)
 {
@@ -292,7 +296,8 @@ typedef char icet_interlace_mark_fits[
     sizeof(IceTInterlaceMark)
         <= sizeof(void *) + 2*sizeof(IceTSizeType) ? 1 : -1];
 
-void icetSparseImageInterlace(const IceTSparseImage in_image,
+void
+icetSparseImageInterlace(const IceTSparseImage in_image,
                               IceTInt eventual_num_partitions,
                               IceTEnum scratch_state_buffer,
                               IceTSparseImage out_image)
@@ -315,7 +320,7 @@ void icetSparseImageInterlace(const IceTSparseImage in_image,
         || !icetSparseImageUsable(out_image, who)) {
         return;
     }
-    if (icetSparseImageEqual(in_image, out_image)) {
+    if (icetSparseImageEqual(out_image, in_image)) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "%s: input and output must differ.", who);
         return;

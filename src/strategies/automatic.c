@@ -10,7 +10,8 @@
 #include <IceT.h>
 #include <IceTDevImage.h>
 
-void icetAutomaticCompose(const IceTInt *compose_group,
+void
+icetAutomaticCompose(const IceTInt *compose_group,
                           IceTInt group_size,
                           IceTInt image_dest,
                           IceTSparseImage input_image,

@@ -47,7 +47,8 @@ static IceTInt floorLog2(IceTInt n)
     return bits;
 }
 
-void icetBswapCompose(const IceTInt *compose_group,
+void
+icetBswapCompose(const IceTInt *compose_group,
                       IceTInt group_size,
                       IceTInt image_dest,
                       IceTSparseImage input_image,

@@ -17,7 +17,8 @@
 
 #include <stddef.h>
 
-void icetBswapFoldingCompose(const IceTInt *compose_group,
+void
+icetBswapFoldingCompose(const IceTInt *compose_group,
                              IceTInt group_size,
                              IceTInt image_dest,
                              IceTSparseImage input_image,

@@ -274,7 +274,7 @@ IceTSparseImage icetStrategyMaybeInterlace(IceTSparseImage image,
 IceTInt icetStrategyMagicK(void)
 {
     IceTInt magic_k = 0;
-    icetGetIntegerv(ICET_MAGIC_K, &magic_k);
+    icetGetIntegerv(ICET_MAGIC_K, &magic_k); /* > 1, set at context creation */
     /* Groups of one would never finish; treat nonsense as the smallest. */
     return magic_k < 2 ? 2 : magic_k;
 }

@@ -168,7 +168,8 @@ void icetBswapCompose(const IceTInt *compose_group, IceTInt group_size,
                       IceTInt image_dest, IceTSparseImage input_image,
                       IceTSparseImage *result_image,
                       IceTSizeType *piece_offset);
-void icetBswapFoldingCompose(const IceTInt *compose_group,
+void
+icetBswapFoldingCompose(const IceTInt *compose_group,
                              IceTInt group_size, IceTInt image_dest,
                              IceTSparseImage input_image,
                              IceTSparseImage *result_image,

@@ -91,7 +91,8 @@ static IceTInt radixkGroupBase(IceTInt pos, IceTInt stride, IceTInt k)
     return pos - radixkDigit(pos, stride, k)*stride;
 }
 
-void icetRadixkCompose(const IceTInt *compose_group,
+void
+icetRadixkCompose(const IceTInt *compose_group,
                        IceTInt group_size,
                        IceTInt image_dest,
                        IceTSparseImage input_image,
@@ -262,7 +263,8 @@ static IceTBoolean radixkCheckPlan(IceTInt n, IceTInt magic_k,
 
 #undef RADIXK_CHECK
 
-ICET_EXPORT IceTBoolean icetRadixkPartitionLookupUnitTest(void)
+ICET_EXPORT IceTBoolean
+icetRadixkPartitionLookupUnitTest(void)
 {
     static const IceTInt splits[] = { 0, 1, 2, 3, 4, 6, 8, 16, 500000 };
     const IceTInt max_n = 130;
@@ -286,7 +288,8 @@ ICET_EXPORT IceTBoolean icetRadixkPartitionLookupUnitTest(void)
 
 /* Telescoping (radix-k over groups that are not a power of k) is not
  * implemented: non-factorable sizes use prime factors or radix-kr. */
-ICET_EXPORT IceTBoolean icetRadixkTelescopeSendReceiveTest(void)
+ICET_EXPORT IceTBoolean
+icetRadixkTelescopeSendReceiveTest(void)
 {
     return ICET_TRUE;
 }

@@ -101,7 +101,8 @@ static IceTInt radixkrNextSet(IceTInt *set, IceTInt m, IceTInt k, IceTInt t)
     return m/k;
 }
 
-void icetRadixkrCompose(const IceTInt *compose_group,
+void
+icetRadixkrCompose(const IceTInt *compose_group,
                         IceTInt group_size,
                         IceTInt image_dest,
                         IceTSparseImage input_image,
@@ -337,7 +338,8 @@ static IceTBoolean radixkrCheckPlan(IceTInt n, IceTInt magic_k,
 
 #undef RADIXKR_CHECK
 
-ICET_EXPORT IceTBoolean icetRadixkrPartitionLookupUnitTest(void)
+ICET_EXPORT IceTBoolean
+icetRadixkrPartitionLookupUnitTest(void)
 {
     static const IceTInt splits[] = { 0, 1, 2, 3, 4, 6, 8, 16, 500000 };
     static const IceTInt extra_sizes[] = { 97, 128, 131 };

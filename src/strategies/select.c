@@ -52,12 +52,14 @@ static int findStrategy(IceTEnum strategy)
     return -1;
 }
 
-IceTBoolean icetSingleImageStrategyValid(IceTEnum strategy)
+IceTBoolean
+icetSingleImageStrategyValid(IceTEnum strategy)
 {
     return findStrategy(strategy) >= 0 ? ICET_TRUE : ICET_FALSE;
 }
 
-const char *icetSingleImageStrategyNameFromEnum(IceTEnum strategy)
+const char *
+icetSingleImageStrategyNameFromEnum(IceTEnum strategy)
 {
     int index = findStrategy(strategy);
     if (index < 0) {
@@ -105,7 +107,8 @@ static IceTBoolean groupValid(const IceTInt *compose_group,
     return ICET_TRUE;
 }
 
-void icetInvokeSingleImageStrategy(IceTEnum strategy,
+void
+icetInvokeSingleImageStrategy(IceTEnum strategy,
                                    const IceTInt *compose_group,
                                    IceTInt group_size,
                                    IceTInt image_dest,

@@ -68,7 +68,8 @@ IceTBoolean icetTreeReduce(IceTCompositeChain *chain,
     return ICET_TRUE;
 }
 
-void icetTreeCompose(const IceTInt *compose_group,
+void
+icetTreeCompose(const IceTInt *compose_group,
                      IceTInt group_size,
                      IceTInt image_dest,
                      IceTSparseImage input_image,
