@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 4 */
+/* ranks: 1 2 3 4 8 */
 /* t_comm.c - the core's communication wrappers (src/ice-t/communication*.c).
  *
  * Three communicators, all with upstream's struct layout:

@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 */
+/* ranks: 1 2 3 8 */
 /* t_context.c - creating, switching and destroying contexts, the
  * communicator each context duplicates, icetSetContext's validity check,
  * and that calls made with no current context fail cleanly. */

@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 */
+/* ranks: 1 2 3 8 */
 /* t_harness_selftest.c - the harness's own checks: the random stream is
  * deterministic and pinned (reference images depend on it), and failed
  * checks are counted without reporting while self-testing. */

@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 4 */
+/* ranks: 1 2 3 4 8 */
 /* t_mpi.c - the MPI communicator (src/communication/mpi.c) with real data:
  * creation, every operation through the Dev wrappers, in-place collectives,
  * requests, subsets and duplicates, the registered probe, and MPI errors
