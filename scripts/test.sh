@@ -22,6 +22,8 @@ jobs=${ICET_JOBS:-$(nproc 2>/dev/null || echo 2)}
 
 summaries=()
 status=0
+total_passed=0
+total_failed=0
 
 # suite NAME CC BUILD_TYPE [cmake args...]
 suite() {
@@ -34,6 +36,7 @@ suite() {
          -DCMAKE_C_COMPILER="$cc" -DICET_WARNINGS_AS_ERRORS=ON "$@" \
      || ! cmake --build "$dir" -j "$jobs"; then
     summaries+=("$name: BUILD FAILED")
+    total_failed=$((total_failed + 1))   # the build counts as one failure
     status=1
     return
   fi
@@ -43,6 +46,11 @@ suite() {
   local summary
   summary=$(grep -E "tests passed|No tests were found" "$log" | tail -n 1)
   summaries+=("$name: ${summary:-no ctest summary}")
+  # "97% tests passed, 1 tests failed out of 35" -> totals
+  if [[ $summary =~ ([0-9]+)\ tests\ failed\ out\ of\ ([0-9]+) ]]; then
+    total_failed=$((total_failed + BASH_REMATCH[1]))
+    total_passed=$((total_passed + BASH_REMATCH[2] - BASH_REMATCH[1]))
+  fi
   if [ "$rc" -ne 0 ] || [ -z "$summary" ]; then
     status=1
   fi
@@ -62,4 +70,5 @@ if [ $status -eq 0 ]; then
 else
   echo "test.sh: FAILED"
 fi
+echo "total: $total_passed passed, $total_failed failed"
 exit $status

@@ -358,15 +358,27 @@ static void forwarding_and_bytes(void)
              "in-place marker not passed through");
     TH_CHECK_INT(bytes_sent(), expected += 7);
 
-    icetCommGatherv(buf, 2, ICET_FLOAT, buf + 100, counts, offsets, 0);
+    icetCommGatherv(buf, 2, ICET_FLOAT, buf + 100, counts, offsets,
+                    REC_RANK);
     EXPECT_FORWARDED("Gatherv", 2, ICET_FLOAT);
-    TH_CHECK(g_rec.have_arrays, "gatherv arrays dropped");
+    TH_CHECK(g_rec.have_arrays, "gatherv arrays dropped at the root");
     for (i = 0; i < REC_SIZE; i++) {
         TH_CHECK_INT(g_rec.counts[i], counts[i]);
         TH_CHECK_INT(g_rec.offsets[i], offsets[i]);
     }
-    TH_CHECK_INT(g_rec.root, 0);
+    TH_CHECK_INT(g_rec.root, REC_RANK);
     TH_CHECK_INT(bytes_sent(), expected += 8);
+
+    /* Away from the root the layout is not read, so a bad one passes
+     * (an error on one rank only would hang the collective). */
+    {
+        IceTSizeType bad[REC_SIZE] = {-1, -1, -1, -1};
+        icetCommGatherv(buf, 2, ICET_FLOAT, buf + 100, bad, bad, 0);
+        EXPECT_FORWARDED("Gatherv", 2, ICET_FLOAT);
+        TH_CHECK_NO_ICET_ERROR();
+        TH_CHECK(!g_rec.have_arrays, "layout forwarded away from the root");
+        TH_CHECK_INT(bytes_sent(), expected += 8);
+    }
 
     /* Not the root, not in place: layouts are not needed. */
     icetCommGatherv(buf, 3, ICET_INT, NULL, NULL, NULL, 2);

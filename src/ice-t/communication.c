@@ -308,7 +308,9 @@ void icetCommGatherv(const void *sendbuf, IceTSizeType sendcount,
                        __func__);
         return;
     }
-    if (recvcounts != NULL && recvoffsets != NULL) {
+    /* Elsewhere the layout is ignored and not checked: an error raised on
+     * only some ranks of a collective would leave the others waiting. */
+    if (rank == root || in_place) {
         counts = convert_to_int(ICET_COMM_COUNT_BUF, recvcounts, nprocs,
                                 "recvcounts", __func__);
         if (counts == NULL) return;

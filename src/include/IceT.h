@@ -447,6 +447,65 @@ ICET_EXPORT void icetEnable(IceTEnum pname);
 ICET_EXPORT void icetDisable(IceTEnum pname);
 ICET_EXPORT IceTBoolean icetIsEnabled(IceTEnum pname);
 
+/* ---- Frames ------------------------------------------------------------ */
+
+/* The display: tiles of the global logical display, each shown by one
+ * rank.  icetAddTile returns the tile's index, or -1 on error. */
+ICET_EXPORT void icetResetTiles(void);
+ICET_EXPORT int icetAddTile(IceTInt x, IceTInt y,
+                            IceTSizeType width, IceTSizeType height,
+                            int display_rank);
+/* Size of the image the draw callback renders into. */
+ICET_EXPORT void icetPhysicalRenderSize(IceTInt width, IceTInt height);
+
+/* Object-space points whose convex hull holds this rank's geometry, used
+ * to skip tiles and pixels it cannot touch.  Without any, the geometry
+ * may cover the whole display. */
+ICET_EXPORT void icetBoundingVertices(IceTInt size, IceTEnum type,
+                                      IceTSizeType stride,
+                                      IceTSizeType count,
+                                      const IceTVoid *pointer);
+ICET_EXPORT void icetBoundingBoxd(IceTDouble x_min, IceTDouble x_max,
+                                  IceTDouble y_min, IceTDouble y_max,
+                                  IceTDouble z_min, IceTDouble z_max);
+ICET_EXPORT void icetBoundingBoxf(IceTFloat x_min, IceTFloat x_max,
+                                  IceTFloat y_min, IceTFloat y_max,
+                                  IceTFloat z_min, IceTFloat z_max);
+
+/* Strategies: ICET_STRATEGY_* for tiles (required before drawing) and
+ * ICET_SINGLE_IMAGE_STRATEGY_* for compositing one image. */
+ICET_EXPORT void icetStrategy(IceTEnum strategy);
+ICET_EXPORT const char *icetGetStrategyName(void);
+ICET_EXPORT void icetSingleImageStrategy(IceTEnum strategy);
+ICET_EXPORT const char *icetGetSingleImageStrategyName(void);
+
+/* Ranks front-most first, used when ICET_ORDERED_COMPOSITE is enabled.
+ * Anything but a permutation of all ranks is refused (state unchanged). */
+ICET_EXPORT void icetCompositeOrder(const IceTInt *process_ranks);
+
+ICET_EXPORT void icetDrawCallback(IceTDrawCallbackType callback);
+
+/* Collective.  Renders through the draw callback and composites; returns
+ * the image of the tile this rank displays (memory owned by the context,
+ * valid until the next frame).  NULL matrices are the identity; a NULL
+ * background is transparent black.  Z_BUFFER fills empty pixels with the
+ * background; BLEND leaves them transparent black unless
+ * ICET_CORRECT_COLORED_BACKGROUND is enabled, which blends the result
+ * over the background. */
+ICET_EXPORT IceTImage icetDrawFrame(const IceTDouble *projection_matrix,
+                                    const IceTDouble *modelview_matrix,
+                                    const IceTFloat *background_color);
+/* Collective.  Composites images the caller rendered: buffers of the
+ * global viewport's size in the current formats (NULL only for a format
+ * that is NONE).  Only pixels inside valid_pixels_viewport (x, y, w, h of
+ * the buffers; NULL for all) are read. */
+ICET_EXPORT IceTImage icetCompositeImage(const IceTVoid *color_buffer,
+                                         const IceTVoid *depth_buffer,
+                                         const IceTInt *valid_pixels_viewport,
+                                         const IceTDouble *projection_matrix,
+                                         const IceTDouble *modelview_matrix,
+                                         const IceTFloat *background_color);
+
 #ifdef __cplusplus
 }
 #endif

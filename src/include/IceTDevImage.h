@@ -218,6 +218,18 @@ ICET_EXPORT IceTSizeType icetGetInterlaceOffset(
                                       IceTInt eventual_num_partitions,
                                       IceTSizeType original_image_size);
 
+/* ---- Tile images (during a frame) -------------------------------------- */
+
+/* The part of this rank's image that falls in tile `tile`: rendered with
+ * the draw callback (ICET_PRE_RENDERED false) or read from the caller's
+ * buffers of icetCompositeImage.  Only the contained viewport is read;
+ * everything else is background.  icetGetTileImage writes a full image of
+ * the tile's size; icetGetCompressedTileImage returns a sparse image in
+ * ICET_SPARSE_TILE_BUFFER, valid until the next call.  Only while a frame
+ * is being drawn (else ICET_INVALID_OPERATION). */
+ICET_EXPORT void icetGetTileImage(IceTInt tile, IceTImage image);
+ICET_EXPORT IceTSparseImage icetGetCompressedTileImage(IceTInt tile);
+
 /* ---- Clear, compress, decompress, composite --------------------------- */
 
 /* Background colour (ICET_BACKGROUND_COLOR), depth 1. */

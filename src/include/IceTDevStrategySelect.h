@@ -1,5 +1,6 @@
-/* IceTDevStrategySelect.h - choosing and running the single-image
- * compositing strategies (ICET_SINGLE_IMAGE_STRATEGY_*).
+/* IceTDevStrategySelect.h - choosing and running the compositing
+ * strategies: the multi-tile ones (ICET_STRATEGY_*) that a frame runs, and
+ * the single-image ones (ICET_SINGLE_IMAGE_STRATEGY_*) they build on.
  *
  * A single-image strategy composites one image spread over a group of
  * ranks.  compose_group lists group_size ranks of the context's
@@ -30,6 +31,23 @@ extern "C" {
 
 /* ICET_STRATEGY before icetStrategy is called (no default strategy). */
 #define ICET_STRATEGY_UNDEFINED ((IceTEnum)0xFFFFFFFF)
+
+/* ---- Multi-tile strategies -------------------------------------------- */
+
+/* True for the strategies this build implements. */
+ICET_STRATEGY_EXPORT IceTBoolean icetStrategyValid(IceTEnum strategy);
+/* "Direct", "Sequential", "Split", "Reduce", "Virtual Tree"; "<Invalid>"
+ * with an ICET_INVALID_ENUM error for anything else. */
+ICET_STRATEGY_EXPORT const char *icetStrategyNameFromEnum(IceTEnum strategy);
+/* Whether the strategy honours ICET_ORDERED_COMPOSITE. */
+ICET_STRATEGY_EXPORT IceTBoolean icetStrategySupportsOrdering(
+                                                IceTEnum strategy);
+/* Runs the strategy for the current frame (collective) and returns the
+ * image of the tile this rank displays, or the null image.  A strategy
+ * that is not implemented raises ICET_INVALID_ENUM. */
+ICET_STRATEGY_EXPORT IceTImage icetInvokeStrategy(IceTEnum strategy);
+
+/* ---- Single-image strategies ------------------------------------------ */
 
 ICET_STRATEGY_EXPORT IceTBoolean icetSingleImageStrategyValid(
                                                 IceTEnum strategy);

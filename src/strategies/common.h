@@ -160,6 +160,9 @@ void icetSingleImageCollect(const IceTInt *compose_group,
 
 /* Signature of every single-image strategy (see IceTDevStrategySelect.h);
  * arguments are checked by icetInvokeSingleImageStrategy. */
+/* The multi-tile strategies, run by icetInvokeStrategy during a frame. */
+IceTImage icetSequentialCompose(void);
+
 void icetAutomaticCompose(const IceTInt *compose_group, IceTInt group_size,
                           IceTInt image_dest, IceTSparseImage input_image,
                           IceTSparseImage *result_image,

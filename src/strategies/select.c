@@ -1,5 +1,7 @@
-/* select.c - names of the single-image strategies, and running one after
- * checking its arguments (so the strategies themselves can trust them).
+/* select.c - the tables of strategies: names, ordering support, and
+ * running one.  Multi-tile strategies (ICET_STRATEGY_*) come last; single-
+ * image strategies are run after checking their arguments, so the
+ * strategies themselves can trust them.
  */
 
 #include "common.h"
@@ -156,4 +158,84 @@ icetInvokeSingleImageStrategy(IceTEnum strategy,
     single_image_strategies[index].compose(compose_group, group_size,
                                            image_dest, input_image,
                                            result_image, piece_offset);
+}
+
+/* ---- Multi-tile strategies --------------------------------------------- */
+
+/* Names and ordering support are facts of the API for all five; only the
+ * ones with a compose function are implemented (valid) in this build. */
+typedef IceTImage (*IceTTileComposeFunction)(void);
+
+static const struct {
+    IceTEnum strategy;
+    const char *name;
+    IceTBoolean supports_ordering;
+    IceTTileComposeFunction compose;   /* NULL: not implemented yet */
+} tile_strategies[] = {
+    { ICET_STRATEGY_DIRECT,     "Direct",       ICET_TRUE,  NULL },
+    { ICET_STRATEGY_SEQUENTIAL, "Sequential",   ICET_TRUE,
+      icetSequentialCompose },
+    { ICET_STRATEGY_SPLIT,      "Split",        ICET_FALSE, NULL },
+    { ICET_STRATEGY_REDUCE,     "Reduce",       ICET_TRUE,  NULL },
+    { ICET_STRATEGY_VTREE,      "Virtual Tree", ICET_FALSE, NULL },
+};
+
+#define NUM_TILE_STRATEGIES (sizeof(tile_strategies)/sizeof(tile_strategies[0]))
+
+static int find_strategy(IceTEnum strategy)
+{
+    size_t i;
+    for (i = 0; i < NUM_TILE_STRATEGIES; i++) {
+        if (tile_strategies[i].strategy == strategy) return (int)i;
+    }
+    return -1;
+}
+
+IceTBoolean
+icetStrategyValid(IceTEnum strategy)
+{
+    int index = find_strategy(strategy);
+    return index >= 0 && tile_strategies[index].compose != NULL;
+}
+
+const char *
+icetStrategyNameFromEnum(IceTEnum strategy)
+{
+    int index = find_strategy(strategy);
+    if (index < 0) {
+        icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
+                       (unsigned)strategy);
+        return "<Invalid>";
+    }
+    return tile_strategies[index].name;
+}
+
+IceTBoolean
+icetStrategySupportsOrdering(IceTEnum strategy)
+{
+    int index = find_strategy(strategy);
+    if (index < 0) {
+        icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
+                       (unsigned)strategy);
+        return ICET_FALSE;
+    }
+    return tile_strategies[index].supports_ordering;
+}
+
+IceTImage
+icetInvokeStrategy(IceTEnum strategy)
+{
+    int index = find_strategy(strategy);
+    if (index < 0) {
+        icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
+                       (unsigned)strategy);
+        return icetImageNull();
+    }
+    if (tile_strategies[index].compose == NULL) {
+        icetRaiseError(ICET_INVALID_ENUM,
+                       "Strategy %s is not implemented yet.",
+                       tile_strategies[index].name);
+        return icetImageNull();
+    }
+    return tile_strategies[index].compose();
 }

@@ -7,6 +7,7 @@ string(REPLACE ";" "|" consumer_mpiexec "${consumer_mpiexec}")
 string(REPLACE ";" "|" consumer_flags "${ICET_SANITIZE_FLAGS}")
 add_test(NAME consumer
   COMMAND ${CMAKE_COMMAND}
+    -DICET_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DICET_BUILD_DIR=${PROJECT_BINARY_DIR}
     -DAPP_DIR=${CMAKE_CURRENT_SOURCE_DIR}/app
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work

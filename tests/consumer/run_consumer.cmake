@@ -6,15 +6,17 @@
 
 cmake_policy(VERSION 3.20)
 
-foreach(v ICET_BUILD_DIR APP_DIR WORK_DIR GENERATOR C_COMPILER MPIEXEC)
+foreach(v ICET_SOURCE_DIR ICET_BUILD_DIR APP_DIR WORK_DIR GENERATOR C_COMPILER MPIEXEC)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "run_consumer.cmake needs -D${v}=...")
   endif()
 endforeach()
 string(REPLACE "|" ";" MPIEXEC "${MPIEXEC}")
 string(REPLACE "|" " " SANITIZE_FLAGS "${SANITIZE_FLAGS}")
-if(NOT BUILD_TYPE)
-  set(BUILD_TYPE Debug)
+# The build's configuration, if it has one, for install and the app.
+set(config_args)
+if(BUILD_TYPE)
+  set(config_args --config ${BUILD_TYPE})
 endif()
 set(prefix ${WORK_DIR}/prefix)
 
@@ -30,7 +32,7 @@ endfunction()
 
 file(REMOVE_RECURSE ${WORK_DIR})
 run(${CMAKE_COMMAND} --install ${ICET_BUILD_DIR} --prefix ${prefix}
-    --config ${BUILD_TYPE})
+    ${config_args})
 
 # ---- What the install tree holds ----------------------------------------------
 set(expected include/IceT.h include/IceTConfig.h include/IceTDevImage.h
@@ -51,8 +53,8 @@ foreach(f IN LISTS expected)
   endif()
 endforeach()
 file(GLOB installed_dev RELATIVE ${prefix}/include ${prefix}/include/IceTDev*.h)
-file(GLOB source_dev RELATIVE ${APP_DIR}/../../../src/include
-  ${APP_DIR}/../../../src/include/IceTDev*.h)
+file(GLOB source_dev RELATIVE ${ICET_SOURCE_DIR}/src/include
+  ${ICET_SOURCE_DIR}/src/include/IceTDev*.h)
 list(SORT installed_dev)
 list(SORT source_dev)
 if(NOT installed_dev STREQUAL source_dev)
@@ -101,7 +103,7 @@ function(consumer label)
       -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
       "-DCMAKE_C_FLAGS=${SANITIZE_FLAGS}"
       "-DCMAKE_EXE_LINKER_FLAGS=${SANITIZE_FLAGS}" ${ARGN})
-  run(${CMAKE_COMMAND} --build ${bin} --config ${BUILD_TYPE})
+  run(${CMAKE_COMMAND} --build ${bin} ${config_args})
   set(app ${bin}/icet_consumer)
   if(NOT EXISTS ${app})
     message(FATAL_ERROR "${label}: the build made no icet_consumer")

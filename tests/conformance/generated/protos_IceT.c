@@ -15,6 +15,18 @@ typedef void (*conf_fn_icetSetContext)(IceTContext context);
 static const conf_fn_icetSetContext conf_p_icetSetContext = icetSetContext;
 typedef void (*conf_fn_icetCopyState)(IceTContext dest, const IceTContext src);
 static const conf_fn_icetCopyState conf_p_icetCopyState = icetCopyState;
+typedef void (*conf_fn_icetBoundingVertices)(IceTInt size, IceTEnum type, IceTSizeType stride, IceTSizeType count, const IceTVoid *pointer);
+static const conf_fn_icetBoundingVertices conf_p_icetBoundingVertices = icetBoundingVertices;
+typedef void (*conf_fn_icetBoundingBoxd)(IceTDouble x_min, IceTDouble x_max, IceTDouble y_min, IceTDouble y_max, IceTDouble z_min, IceTDouble z_max);
+static const conf_fn_icetBoundingBoxd conf_p_icetBoundingBoxd = icetBoundingBoxd;
+typedef void (*conf_fn_icetBoundingBoxf)(IceTFloat x_min, IceTFloat x_max, IceTFloat y_min, IceTFloat y_max, IceTFloat z_min, IceTFloat z_max);
+static const conf_fn_icetBoundingBoxf conf_p_icetBoundingBoxf = icetBoundingBoxf;
+typedef void (*conf_fn_icetResetTiles)(void);
+static const conf_fn_icetResetTiles conf_p_icetResetTiles = icetResetTiles;
+typedef int (*conf_fn_icetAddTile)(IceTInt x, IceTInt y, IceTSizeType width, IceTSizeType height, int display_rank);
+static const conf_fn_icetAddTile conf_p_icetAddTile = icetAddTile;
+typedef void (*conf_fn_icetPhysicalRenderSize)(IceTInt width, IceTInt height);
+static const conf_fn_icetPhysicalRenderSize conf_p_icetPhysicalRenderSize = icetPhysicalRenderSize;
 typedef void (*conf_fn_icetSetColorFormat)(IceTEnum color_format);
 static const conf_fn_icetSetColorFormat conf_p_icetSetColorFormat = icetSetColorFormat;
 typedef void (*conf_fn_icetSetDepthFormat)(IceTEnum depth_format);
@@ -55,8 +67,24 @@ typedef void (*conf_fn_icetImageCopyColorf)(const IceTImage image, IceTFloat *co
 static const conf_fn_icetImageCopyColorf conf_p_icetImageCopyColorf = icetImageCopyColorf;
 typedef void (*conf_fn_icetImageCopyDepthf)(const IceTImage image, IceTFloat *depth_buffer, IceTEnum depth_format);
 static const conf_fn_icetImageCopyDepthf conf_p_icetImageCopyDepthf = icetImageCopyDepthf;
+typedef void (*conf_fn_icetStrategy)(IceTEnum strategy);
+static const conf_fn_icetStrategy conf_p_icetStrategy = icetStrategy;
+typedef const char * (*conf_fn_icetGetStrategyName)(void);
+static const conf_fn_icetGetStrategyName conf_p_icetGetStrategyName = icetGetStrategyName;
+typedef void (*conf_fn_icetSingleImageStrategy)(IceTEnum strategy);
+static const conf_fn_icetSingleImageStrategy conf_p_icetSingleImageStrategy = icetSingleImageStrategy;
+typedef const char * (*conf_fn_icetGetSingleImageStrategyName)(void);
+static const conf_fn_icetGetSingleImageStrategyName conf_p_icetGetSingleImageStrategyName = icetGetSingleImageStrategyName;
 typedef void (*conf_fn_icetCompositeMode)(IceTEnum mode);
 static const conf_fn_icetCompositeMode conf_p_icetCompositeMode = icetCompositeMode;
+typedef void (*conf_fn_icetCompositeOrder)(const IceTInt *process_ranks);
+static const conf_fn_icetCompositeOrder conf_p_icetCompositeOrder = icetCompositeOrder;
+typedef void (*conf_fn_icetDrawCallback)(IceTDrawCallbackType callback);
+static const conf_fn_icetDrawCallback conf_p_icetDrawCallback = icetDrawCallback;
+typedef IceTImage (*conf_fn_icetDrawFrame)(const IceTDouble *projection_matrix, const IceTDouble *modelview_matrix, const IceTFloat *background_color);
+static const conf_fn_icetDrawFrame conf_p_icetDrawFrame = icetDrawFrame;
+typedef IceTImage (*conf_fn_icetCompositeImage)(const IceTVoid *color_buffer, const IceTVoid *depth_buffer, const IceTInt *valid_pixels_viewport, const IceTDouble *projection_matrix, const IceTDouble *modelview_matrix, const IceTFloat *background_color);
+static const conf_fn_icetCompositeImage conf_p_icetCompositeImage = icetCompositeImage;
 typedef void (*conf_fn_icetDiagnostics)(IceTBitField mask);
 static const conf_fn_icetDiagnostics conf_p_icetDiagnostics = icetDiagnostics;
 typedef void (*conf_fn_icetGetDoublev)(IceTEnum pname, IceTDouble *params);
@@ -322,6 +350,12 @@ int conf_header_IceT(void)
             { "icetGetContext", (conf_any_fn)conf_p_icetGetContext },
             { "icetSetContext", (conf_any_fn)conf_p_icetSetContext },
             { "icetCopyState", (conf_any_fn)conf_p_icetCopyState },
+            { "icetBoundingVertices", (conf_any_fn)conf_p_icetBoundingVertices },
+            { "icetBoundingBoxd", (conf_any_fn)conf_p_icetBoundingBoxd },
+            { "icetBoundingBoxf", (conf_any_fn)conf_p_icetBoundingBoxf },
+            { "icetResetTiles", (conf_any_fn)conf_p_icetResetTiles },
+            { "icetAddTile", (conf_any_fn)conf_p_icetAddTile },
+            { "icetPhysicalRenderSize", (conf_any_fn)conf_p_icetPhysicalRenderSize },
             { "icetSetColorFormat", (conf_any_fn)conf_p_icetSetColorFormat },
             { "icetSetDepthFormat", (conf_any_fn)conf_p_icetSetDepthFormat },
             { "icetImageNull", (conf_any_fn)conf_p_icetImageNull },
@@ -342,7 +376,15 @@ int conf_header_IceT(void)
             { "icetImageCopyColorub", (conf_any_fn)conf_p_icetImageCopyColorub },
             { "icetImageCopyColorf", (conf_any_fn)conf_p_icetImageCopyColorf },
             { "icetImageCopyDepthf", (conf_any_fn)conf_p_icetImageCopyDepthf },
+            { "icetStrategy", (conf_any_fn)conf_p_icetStrategy },
+            { "icetGetStrategyName", (conf_any_fn)conf_p_icetGetStrategyName },
+            { "icetSingleImageStrategy", (conf_any_fn)conf_p_icetSingleImageStrategy },
+            { "icetGetSingleImageStrategyName", (conf_any_fn)conf_p_icetGetSingleImageStrategyName },
             { "icetCompositeMode", (conf_any_fn)conf_p_icetCompositeMode },
+            { "icetCompositeOrder", (conf_any_fn)conf_p_icetCompositeOrder },
+            { "icetDrawCallback", (conf_any_fn)conf_p_icetDrawCallback },
+            { "icetDrawFrame", (conf_any_fn)conf_p_icetDrawFrame },
+            { "icetCompositeImage", (conf_any_fn)conf_p_icetCompositeImage },
             { "icetDiagnostics", (conf_any_fn)conf_p_icetDiagnostics },
             { "icetGetDoublev", (conf_any_fn)conf_p_icetGetDoublev },
             { "icetGetFloatv", (conf_any_fn)conf_p_icetGetFloatv },

@@ -109,6 +109,10 @@ typedef void (*conf_fn_icetClearImage)(IceTImage image);
 static const conf_fn_icetClearImage conf_p_icetClearImage = icetClearImage;
 typedef void (*conf_fn_icetClearSparseImage)(IceTSparseImage image);
 static const conf_fn_icetClearSparseImage conf_p_icetClearSparseImage = icetClearSparseImage;
+typedef void (*conf_fn_icetGetTileImage)(IceTInt tile, IceTImage image);
+static const conf_fn_icetGetTileImage conf_p_icetGetTileImage = icetGetTileImage;
+typedef IceTSparseImage (*conf_fn_icetGetCompressedTileImage)(IceTInt tile);
+static const conf_fn_icetGetCompressedTileImage conf_p_icetGetCompressedTileImage = icetGetCompressedTileImage;
 typedef void (*conf_fn_icetCompressImage)(const IceTImage image, IceTSparseImage compressed_image);
 static const conf_fn_icetCompressImage conf_p_icetCompressImage = icetCompressImage;
 typedef void (*conf_fn_icetCompressSubImage)(const IceTImage image, IceTSizeType offset, IceTSizeType pixels, IceTSparseImage compressed_image);
@@ -191,6 +195,8 @@ int conf_header_IceTDevImage(void)
             { "icetGetInterlaceOffset", (conf_any_fn)conf_p_icetGetInterlaceOffset },
             { "icetClearImage", (conf_any_fn)conf_p_icetClearImage },
             { "icetClearSparseImage", (conf_any_fn)conf_p_icetClearSparseImage },
+            { "icetGetTileImage", (conf_any_fn)conf_p_icetGetTileImage },
+            { "icetGetCompressedTileImage", (conf_any_fn)conf_p_icetGetCompressedTileImage },
             { "icetCompressImage", (conf_any_fn)conf_p_icetCompressImage },
             { "icetCompressSubImage", (conf_any_fn)conf_p_icetCompressSubImage },
             { "icetCompressImageRegion", (conf_any_fn)conf_p_icetCompressImageRegion },

@@ -3,6 +3,14 @@
 #include "conformance.h"
 #include <IceTDevStrategySelect.h>
 
+typedef IceTBoolean (*conf_fn_icetStrategyValid)(IceTEnum strategy);
+static const conf_fn_icetStrategyValid conf_p_icetStrategyValid = icetStrategyValid;
+typedef const char * (*conf_fn_icetStrategyNameFromEnum)(IceTEnum strategy);
+static const conf_fn_icetStrategyNameFromEnum conf_p_icetStrategyNameFromEnum = icetStrategyNameFromEnum;
+typedef IceTBoolean (*conf_fn_icetStrategySupportsOrdering)(IceTEnum strategy);
+static const conf_fn_icetStrategySupportsOrdering conf_p_icetStrategySupportsOrdering = icetStrategySupportsOrdering;
+typedef IceTImage (*conf_fn_icetInvokeStrategy)(IceTEnum strategy);
+static const conf_fn_icetInvokeStrategy conf_p_icetInvokeStrategy = icetInvokeStrategy;
 typedef IceTBoolean (*conf_fn_icetSingleImageStrategyValid)(IceTEnum strategy);
 static const conf_fn_icetSingleImageStrategyValid conf_p_icetSingleImageStrategyValid = icetSingleImageStrategyValid;
 typedef const char * (*conf_fn_icetSingleImageStrategyNameFromEnum)(IceTEnum strategy);
@@ -16,6 +24,10 @@ int conf_header_IceTDevStrategySelect(void)
     CONF_ENUM(ICET_STRATEGY_UNDEFINED, 0xFFFFFFFFu);
     {
         const conf_function table[] = {
+            { "icetStrategyValid", (conf_any_fn)conf_p_icetStrategyValid },
+            { "icetStrategyNameFromEnum", (conf_any_fn)conf_p_icetStrategyNameFromEnum },
+            { "icetStrategySupportsOrdering", (conf_any_fn)conf_p_icetStrategySupportsOrdering },
+            { "icetInvokeStrategy", (conf_any_fn)conf_p_icetInvokeStrategy },
             { "icetSingleImageStrategyValid", (conf_any_fn)conf_p_icetSingleImageStrategyValid },
             { "icetSingleImageStrategyNameFromEnum", (conf_any_fn)conf_p_icetSingleImageStrategyNameFromEnum },
             { "icetInvokeSingleImageStrategy", (conf_any_fn)conf_p_icetInvokeSingleImageStrategy },

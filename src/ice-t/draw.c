@@ -1,0 +1,190 @@
+/* draw.c - what a frame is drawn with: the draw callback, the strategies,
+ * the composite order and the geometry bounds.
+ */
+
+#include <IceT.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevState.h>
+#include <IceTDevStrategySelect.h>
+
+
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+void icetDrawCallback(IceTDrawCallbackType callback)
+{
+    /* Kept as a data pointer, as upstream does (POSIX guarantees the
+     * round trip). */
+    icetStateSetPointer(ICET_DRAW_FUNCTION, (const IceTVoid *)callback);
+}
+
+void icetStrategy(IceTEnum strategy)
+{
+    if (!icetStrategyValid(strategy)) {
+        icetRaiseError(ICET_INVALID_ENUM,
+                       "Strategy 0x%X is not a strategy or is not"
+                       " implemented yet.", (unsigned)strategy);
+        return;
+    }
+    icetStateSetInteger(ICET_STRATEGY, (IceTInt)strategy);
+    icetStateSetBoolean(ICET_STRATEGY_SUPPORTS_ORDERING,
+                        icetStrategySupportsOrdering(strategy));
+}
+
+const char *icetGetStrategyName(void)
+{
+    IceTEnum strategy = 0;
+    icetGetEnumv(ICET_STRATEGY, &strategy);
+    if (!icetStrategyValid(strategy)) {
+        icetRaiseError(ICET_INVALID_ENUM, "Strategy not defined.");
+        return NULL;
+    }
+    return icetStrategyNameFromEnum(strategy);
+}
+
+void
+icetSingleImageStrategy(IceTEnum strategy)
+{
+    if (!icetSingleImageStrategyValid(strategy)) {
+        icetRaiseError(ICET_INVALID_ENUM,
+                       "Invalid single image strategy 0x%X.",
+                       (unsigned)strategy);
+        return;
+    }
+    icetStateSetInteger(ICET_SINGLE_IMAGE_STRATEGY, (IceTInt)strategy);
+}
+
+const char *
+icetGetSingleImageStrategyName(void)
+{
+    IceTEnum strategy = 0;
+    icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &strategy);
+    return icetSingleImageStrategyNameFromEnum(strategy);
+}
+
+void
+icetCompositeOrder(const IceTInt *process_ranks)
+{
+    IceTInt num_proc = 0;
+    IceTInt *inverse;
+    IceTInt i;
+
+    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    if (process_ranks == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "icetCompositeOrder: NULL ranks.");
+        return;
+    }
+    if (num_proc < 1) return;
+    /* Built aside and stored only if the list is a permutation, so a bad
+     * list changes nothing. */
+    inverse = malloc(sizeof(IceTInt)*(size_t)num_proc);
+    if (inverse == NULL) {
+        icetRaiseError(ICET_OUT_OF_MEMORY,
+                       "icetCompositeOrder: no memory for %d ranks.",
+                       (int)num_proc);
+        return;
+    }
+    for (i = 0; i < num_proc; i++) inverse[i] = -1;
+    for (i = 0; i < num_proc; i++) {
+        IceTInt rank = process_ranks[i];
+        if (rank < 0 || rank >= num_proc || inverse[rank] != -1) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "icetCompositeOrder: entry %d is %d; the order"
+                           " must list each of the %d ranks once.",
+                           (int)i, (int)rank, (int)num_proc);
+            free(inverse);
+            return;
+        }
+        inverse[rank] = i;
+    }
+    icetStateSetIntegerv(ICET_COMPOSITE_ORDER, num_proc, process_ranks);
+    icetStateSetIntegerv(ICET_PROCESS_ORDERS, num_proc, inverse);
+    free(inverse);
+}
+
+/* ---- Bounds ------------------------------------------------------------- */
+
+static IceTDouble read_component(const IceTByte *p, IceTEnum type)
+{
+    switch (type) {
+    case ICET_SHORT:  { IceTShort v;  memcpy(&v, p, sizeof(v)); return v; }
+    case ICET_INT:    { IceTInt v;    memcpy(&v, p, sizeof(v)); return v; }
+    case ICET_FLOAT:  { IceTFloat v;  memcpy(&v, p, sizeof(v)); return v; }
+    default:          { IceTDouble v; memcpy(&v, p, sizeof(v)); return v; }
+    }
+}
+
+void
+icetBoundingVertices(IceTInt size, IceTEnum type, IceTSizeType stride,
+                          IceTSizeType count, const IceTVoid *pointer)
+{
+    IceTSizeType type_size;
+    IceTDouble *verts;
+    IceTSizeType i;
+    IceTInt c;
+
+    switch (type) {
+    case ICET_SHORT:  type_size = (IceTSizeType)sizeof(IceTShort);  break;
+    case ICET_INT:    type_size = (IceTSizeType)sizeof(IceTInt);    break;
+    case ICET_FLOAT:  type_size = (IceTSizeType)sizeof(IceTFloat);  break;
+    case ICET_DOUBLE: type_size = (IceTSizeType)sizeof(IceTDouble); break;
+    default:
+        icetRaiseError(ICET_INVALID_ENUM,
+                       "icetBoundingVertices: bad type 0x%X.",
+                       (unsigned)type);
+        return;
+    }
+    if (size < 1 || size > 4 || stride < 0 || count < 0
+        || (count > 0 && pointer == NULL)
+        || (IceTInt64)count*3 > 0x7FFFFFFF/(IceTInt64)sizeof(IceTDouble)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetBoundingVertices: bad vertices (size %d, stride"
+                       " %d, count %d, pointer %p).", (int)size, (int)stride,
+                       (int)count, pointer);
+        return;
+    }
+    if (stride == 0) stride = size*type_size;
+
+    verts = icetStateAllocateDouble(ICET_GEOMETRY_BOUNDS, 3*count);
+    if (verts == NULL && count > 0) return;
+    for (i = 0; i < count; i++) {
+        const IceTByte *vertex = (const IceTByte *)pointer
+                                 + (size_t)i*(size_t)stride;
+        IceTDouble w = 1.0;
+        for (c = 0; c < 3; c++) {
+            verts[3*i + c] = c < size ? read_component(vertex + c*type_size,
+                                                       type)
+                                      : 0.0;
+        }
+        /* Homogeneous points: the bounds hold the 3D point. */
+        if (size == 4) w = read_component(vertex + 3*type_size, type);
+        if (w != 1.0) {
+            for (c = 0; c < 3; c++) verts[3*i + c] /= w;
+        }
+    }
+    icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, count);
+}
+
+void
+icetBoundingBoxd(IceTDouble x_min, IceTDouble x_max,
+                      IceTDouble y_min, IceTDouble y_max,
+                      IceTDouble z_min, IceTDouble z_max)
+{
+    IceTDouble corners[8][3];
+    int i;
+    for (i = 0; i < 8; i++) {
+        corners[i][0] = (i & 1) ? x_max : x_min;
+        corners[i][1] = (i & 2) ? y_max : y_min;
+        corners[i][2] = (i & 4) ? z_max : z_min;
+    }
+    icetBoundingVertices(3, ICET_DOUBLE, 0, 8, corners);
+}
+
+void
+icetBoundingBoxf(IceTFloat x_min, IceTFloat x_max,
+                      IceTFloat y_min, IceTFloat y_max,
+                      IceTFloat z_min, IceTFloat z_max)
+{
+    icetBoundingBoxd(x_min, x_max, y_min, y_max, z_min, z_max);
+}

@@ -1,0 +1,276 @@
+/* frame.c - drawing a frame: icetDrawFrame (render through the callback)
+ * and icetCompositeImage (composite the caller's buffers) share one
+ * routine that sets up the frame's state, runs the strategy and finishes
+ * the returned image.
+ *
+ * Background rule, the same for every strategy: Z_BUFFER fills empty
+ * pixels with the requested colour; BLEND composites over transparent
+ * black and, only if ICET_CORRECT_COLORED_BACKGROUND is enabled and the
+ * requested colour is not transparent black, blends the result over it
+ * at the end (ICET_NEED_BACKGROUND_CORRECTION).
+ */
+
+#include <IceT.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevImage.h>
+#include <IceTDevMatrix.h>
+#include <IceTDevProjections.h>
+#include <IceTDevState.h>
+#include <IceTDevTiming.h>
+
+#include "frame_private.h"
+#include <IceTDevStrategySelect.h>
+
+#include <stddef.h>
+#include <string.h>
+
+static IceTInt get_int(IceTEnum pname)
+{
+    IceTInt value = 0;
+    icetGetIntegerv(pname, &value);
+    return value;
+}
+
+/* Checks that apply to both frame calls; nothing is changed on failure. */
+static IceTBoolean frame_allowed(const char *who)
+{
+    IceTBoolean drawing = ICET_FALSE;
+    IceTEnum strategy = 0, mode = 0, depth_format = 0;
+
+    icetGetBooleanv(ICET_IS_DRAWING_FRAME, &drawing);
+    if (drawing) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s called while drawing a frame.", who);
+        return ICET_FALSE;
+    }
+    icetGetEnumv(ICET_STRATEGY, &strategy);
+    if (!icetStrategyValid(strategy)) {
+        icetRaiseError(ICET_INVALID_ENUM, "%s: strategy not defined.", who);
+        return ICET_FALSE;
+    }
+    if (get_int(ICET_NUM_TILES) < 1) {
+        icetRaiseError(ICET_INVALID_OPERATION, "%s: no tiles defined.", who);
+        return ICET_FALSE;
+    }
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
+    icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);
+    if (mode == ICET_COMPOSITE_MODE_Z_BUFFER
+        && depth_format == ICET_IMAGE_DEPTH_NONE) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s: Z buffer compositing needs a depth format.", who);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
+/* A NULL matrix is the identity.  Bounds given in some other space than
+ * the one the matrices now describe would cull wrongly, so they go. */
+static void store_matrices(const IceTDouble *projection,
+                           const IceTDouble *modelview)
+{
+    IceTDouble identity[16];
+    icetMatrixIdentity(identity);
+    if ((projection == NULL) != (modelview == NULL)) {
+        icetRaiseWarning(ICET_INVALID_VALUE,
+                         "Only one of the projection and modelview matrices"
+                         " given; the other is taken as the identity.");
+    }
+    if ((projection == NULL || modelview == NULL)
+        && get_int(ICET_NUM_BOUNDING_VERTS) > 0) {
+        icetRaiseWarning(ICET_INVALID_VALUE,
+                         "Bounds cannot be projected without both matrices;"
+                         " they are cleared.");
+        icetStateAllocateDouble(ICET_GEOMETRY_BOUNDS, 0);
+        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, 0);
+    }
+    icetStateSetDoublev(ICET_PROJECTION_MATRIX, 16,
+                        projection != NULL ? projection : identity);
+    icetStateSetDoublev(ICET_MODELVIEW_MATRIX, 16,
+                        modelview != NULL ? modelview : identity);
+}
+
+/* Bytes R, G, B, A of the word are (ubyte)(255*c), truncated as upstream
+ * (and clamped, so nothing wraps). */
+static IceTInt pack_color(const IceTFloat *color)
+{
+    IceTUByte bytes[4];
+    IceTInt word;
+    int i;
+    for (i = 0; i < 4; i++) {
+        IceTFloat scaled = 255.0f*color[i];
+        bytes[i] = scaled >= 255.0f ? 255
+                 : (scaled > 0.0f ? (IceTUByte)scaled : 0);
+    }
+    memcpy(&word, bytes, sizeof(word));
+    return word;
+}
+
+static void store_background(const IceTFloat *requested)
+{
+    static const IceTFloat transparent[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+    IceTEnum mode = 0;
+    IceTInt word;
+    const IceTFloat *color = requested != NULL ? requested : transparent;
+
+    word = pack_color(color);
+    icetStateSetFloatv(ICET_TRUE_BACKGROUND_COLOR, 4, color);
+    icetStateSetInteger(ICET_TRUE_BACKGROUND_COLOR_WORD, word);
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
+    if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        IceTBoolean colored = color[0] != 0.0f || color[1] != 0.0f
+                           || color[2] != 0.0f || color[3] != 0.0f;
+        icetStateSetFloatv(ICET_BACKGROUND_COLOR, 4, transparent);
+        icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, 0);
+        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION,
+            colored && icetIsEnabled(ICET_CORRECT_COLORED_BACKGROUND));
+    } else {
+        icetStateSetFloatv(ICET_BACKGROUND_COLOR, 4, color);
+        icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, word);
+        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION, ICET_FALSE);
+    }
+}
+
+/* Runs the strategy with the frame state already set; returns the
+ * finished image of the displayed tile (or a slice, or null). */
+static IceTImage run_strategy(void)
+{
+    IceTEnum strategy = 0;
+    IceTInt tile = get_int(ICET_TILE_DISPLAYED);
+    IceTImage image;
+
+    icetGetEnumv(ICET_STRATEGY, &strategy);
+    icetStateSetInteger(ICET_VALID_PIXELS_TILE, -1);
+    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, 0);
+    icetStateSetInteger(ICET_VALID_PIXELS_NUM, 0);
+
+    icetStateSetBoolean(ICET_IS_DRAWING_FRAME, ICET_TRUE);
+    image = icetInvokeStrategy(strategy);
+    icetStateSetBoolean(ICET_IS_DRAWING_FRAME, ICET_FALSE);
+
+    if (!icetImageIsNull(image) && tile >= 0
+        && get_int(ICET_VALID_PIXELS_TILE) == tile) {
+        const IceTInt *viewport =
+            icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS) + 4*tile;
+        if (icetImageGetWidth(image) != viewport[2]
+            || icetImageGetHeight(image) != viewport[3]) {
+            icetRaiseError(ICET_SANITY_CHECK_FAIL,
+                           "Strategy returned a %dx%d image for a %dx%d"
+                           " tile.", (int)icetImageGetWidth(image),
+                           (int)icetImageGetHeight(image),
+                           (int)viewport[2], (int)viewport[3]);
+            return icetImageNull();
+        }
+    }
+    if (!icetImageIsNull(image)) icetImageAdjustForOutput(image);
+    return image;
+}
+
+/* The part of a frame both calls share, after their own checks.
+ * valid_viewport is in global display coordinates (or NULL). */
+static IceTImage draw_frame(const IceTInt *valid_viewport)
+{
+    IceTDouble total = 0.0, render = 0.0, read = 0.0;
+    IceTImage image;
+
+    icetStateSetInteger(ICET_FRAME_COUNT, get_int(ICET_FRAME_COUNT) + 1);
+    icetFrameProjectBounds(valid_viewport);
+    image = run_strategy();
+
+    icetTimingDrawFrameEnd();
+    icetGetDoublev(ICET_TOTAL_DRAW_TIME, &total);
+    icetGetDoublev(ICET_RENDER_TIME, &render);
+    icetGetDoublev(ICET_BUFFER_READ_TIME, &read);
+    icetStateSetDouble(ICET_COMPOSITE_TIME, total - render - read);
+    return image;
+}
+
+/* Timers, matrices and background: the start of every frame. */
+static void begin_frame(const IceTDouble *projection,
+                        const IceTDouble *modelview,
+                        const IceTFloat *background)
+{
+    icetStateResetTiming();
+    icetTimingDrawFrameBegin();
+    store_matrices(projection, modelview);
+    store_background(background);
+}
+
+IceTImage
+icetDrawFrame(const IceTDouble *projection_matrix,
+                        const IceTDouble *modelview_matrix,
+                        const IceTFloat *background_color)
+{
+    const IceTVoid **callback;
+
+    if (!frame_allowed("icetDrawFrame")) return icetImageNull();
+    callback = icetUnsafeStateGetPointer(ICET_DRAW_FUNCTION);
+    if (callback == NULL || callback[0] == NULL) {
+        icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
+        return icetImageNull();
+    }
+    begin_frame(projection_matrix, modelview_matrix, background_color);
+    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_FALSE);
+    icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
+    return draw_frame(NULL);
+}
+
+IceTImage
+icetCompositeImage(const IceTVoid *color_buffer,
+                             const IceTVoid *depth_buffer,
+                             const IceTInt *valid_pixels_viewport,
+                             const IceTDouble *projection_matrix,
+                             const IceTDouble *modelview_matrix,
+                             const IceTFloat *background_color)
+{
+    IceTEnum color_format = 0, depth_format = 0;
+    IceTInt global[4] = { 0, 0, 0, 0 };
+    IceTInt buffer_rect[4];
+    IceTInt valid[4];
+    IceTImage buffers;
+
+    if (!frame_allowed("icetCompositeImage")) return icetImageNull();
+    icetGetEnumv(ICET_COLOR_FORMAT, &color_format);
+    icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);
+    if ((color_format != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
+        || (depth_format != ICET_IMAGE_DEPTH_NONE && depth_buffer == NULL)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetCompositeImage: a buffer is needed for every"
+                       " format that is not NONE (colour %p, depth %p).",
+                       color_buffer, depth_buffer);
+        return icetImageNull();
+    }
+    if (valid_pixels_viewport != NULL
+        && (valid_pixels_viewport[2] < 0 || valid_pixels_viewport[3] < 0)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetCompositeImage: valid pixels viewport of"
+                       " negative size %dx%d.", (int)valid_pixels_viewport[2],
+                       (int)valid_pixels_viewport[3]);
+        return icetImageNull();
+    }
+
+    begin_frame(projection_matrix, modelview_matrix, background_color);
+    icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
+    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE);
+    buffers = icetGetStatePointerImage(ICET_RENDER_BUFFER, global[2],
+                                       global[3], color_buffer, depth_buffer);
+    if (icetImageIsNull(buffers)) {
+        icetTimingDrawFrameEnd();
+        return buffers;
+    }
+    if (valid_pixels_viewport != NULL) {
+        /* Buffer coordinates: clip to the buffer, then move onto the
+         * display. */
+        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 4,
+                             valid_pixels_viewport);
+        buffer_rect[0] = 0;
+        buffer_rect[1] = 0;
+        buffer_rect[2] = global[2];
+        buffer_rect[3] = global[3];
+        icetIntersectViewports(valid_pixels_viewport, buffer_rect, valid);
+        valid[0] += global[0];
+        valid[1] += global[1];
+    } else {
+        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
+    }
+    return draw_frame(valid_pixels_viewport != NULL ? valid : NULL);
+}

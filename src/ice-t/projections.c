@@ -1,0 +1,283 @@
+/* projections.c - mapping the global display onto tiles and windows, and
+ * projecting the geometry bounds to find what a rank's geometry covers.
+ */
+
+#include <IceT.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevMatrix.h>
+#include <IceTDevProjections.h>
+#include <IceTDevState.h>
+
+#include "frame_private.h"
+
+#include <math.h>
+#include <stddef.h>
+
+void icetGetViewportProject(IceTInt x, IceTInt y,
+                            IceTSizeType width, IceTSizeType height,
+                            IceTDouble *mat_out)
+{
+    IceTInt global[4] = { 0, 0, 0, 0 };
+
+    if (mat_out == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "No matrix to write to.");
+        return;
+    }
+    icetMatrixIdentity(mat_out);
+    icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
+    if (width < 1 || height < 1 || global[2] < 1 || global[3] < 1) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Cannot project a %dx%d window of a %dx%d display.",
+                       (int)width, (int)height, (int)global[2],
+                       (int)global[3]);
+        return;
+    }
+    /* Scale global NDC by gw/w, then move the window's corner to -1. */
+    ICET_MATRIX(mat_out, 0, 0) = (IceTDouble)global[2]/width;
+    ICET_MATRIX(mat_out, 0, 3) =
+        ((IceTDouble)global[2] + 2.0*global[0] - 2.0*x - width)/width;
+    ICET_MATRIX(mat_out, 1, 1) = (IceTDouble)global[3]/height;
+    ICET_MATRIX(mat_out, 1, 3) =
+        ((IceTDouble)global[3] + 2.0*global[1] - 2.0*y - height)/height;
+}
+
+void icetFrameRenderSize(IceTInt *width, IceTInt *height)
+{
+    IceTInt render_width = 0, render_height = 0;
+    IceTInt max_width = 0, max_height = 0;
+    icetGetIntegerv(ICET_PHYSICAL_RENDER_WIDTH, &render_width);
+    icetGetIntegerv(ICET_PHYSICAL_RENDER_HEIGHT, &render_height);
+    icetGetIntegerv(ICET_TILE_MAX_WIDTH, &max_width);
+    icetGetIntegerv(ICET_TILE_MAX_HEIGHT, &max_height);
+    /* A render size below the largest tile (which only warned) could not
+     * hold the tile: render at least at tile size. */
+    *width = render_width < max_width ? max_width : render_width;
+    *height = render_height < max_height ? max_height : render_height;
+}
+
+void
+icetProjectTile(IceTInt tile, IceTDouble *mat_out)
+{
+    IceTInt num_tiles = 0;
+    IceTInt render_width, render_height;
+    const IceTInt *tile_viewport;
+
+    if (mat_out == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "No matrix to write to.");
+        return;
+    }
+    icetMatrixIdentity(mat_out);
+    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
+    if (tile < 0 || tile >= num_tiles) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Tile %d does not exist (%d tiles).",
+                       (int)tile, (int)num_tiles);
+        return;
+    }
+    tile_viewport = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS) + 4*tile;
+    icetFrameRenderSize(&render_width, &render_height);
+    /* The tile in the lower left of a render-size window. */
+    icetGetViewportProject(tile_viewport[0], tile_viewport[1],
+                           render_width, render_height, mat_out);
+}
+
+void
+icetIntersectViewports(const IceTInt *src_viewport1,
+                            const IceTInt *src_viewport2,
+                            IceTInt *dest_viewport)
+{
+    IceTInt64 x0, y0, x1, y1, right2, top2;
+
+    if (src_viewport1 == NULL || src_viewport2 == NULL
+        || dest_viewport == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "NULL viewport.");
+        return;
+    }
+    x0 = src_viewport1[0] > src_viewport2[0] ? src_viewport1[0]
+                                             : src_viewport2[0];
+    y0 = src_viewport1[1] > src_viewport2[1] ? src_viewport1[1]
+                                             : src_viewport2[1];
+    x1 = (IceTInt64)src_viewport1[0] + src_viewport1[2];
+    right2 = (IceTInt64)src_viewport2[0] + src_viewport2[2];
+    if (right2 < x1) x1 = right2;
+    y1 = (IceTInt64)src_viewport1[1] + src_viewport1[3];
+    top2 = (IceTInt64)src_viewport2[1] + src_viewport2[3];
+    if (top2 < y1) y1 = top2;
+    dest_viewport[0] = (IceTInt)x0;
+    dest_viewport[1] = (IceTInt)y0;
+    dest_viewport[2] = (IceTInt)(x1 > x0 ? x1 - x0 : 0);
+    dest_viewport[3] = (IceTInt)(y1 > y0 ? y1 - y0 : 0);
+}
+
+/* ---- Bounds projection -------------------------------------------------- */
+
+/* Extent of the projected bounds in global NDC. */
+typedef struct {
+    IceTBoolean any;          /* some point is in front of the near plane */
+    IceTBoolean everything;   /* cannot tell: assume the whole display */
+    IceTDouble min[3], max[3];
+} ndc_extent;
+
+static void extent_add(ndc_extent *e, const IceTDouble *clip)
+{
+    IceTDouble ndc[3];
+    int i;
+    /* In front of the near plane w > 0 for any sane projection; if not,
+     * culling on this point could drop visible geometry. */
+    if (!(clip[3] > 0.0)) {
+        e->everything = ICET_TRUE;
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        ndc[i] = clip[i]/clip[3];
+        if (isnan(ndc[i])) {
+            e->everything = ICET_TRUE;
+            return;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        if (!e->any || ndc[i] < e->min[i]) e->min[i] = ndc[i];
+        if (!e->any || ndc[i] > e->max[i]) e->max[i] = ndc[i];
+    }
+    e->any = ICET_TRUE;
+}
+
+/* Signed distance to the near plane (z = -w in clip space); >= 0 in
+ * front. */
+static IceTDouble near_distance(const IceTDouble *clip)
+{
+    return clip[2] + clip[3];
+}
+
+/* Clips the convex hull of the points against the near plane: the hull's
+ * part in front is the hull of the points in front and of the crossings
+ * of every segment from a point behind to a point in front. */
+static void project_points(const IceTDouble *clip, IceTInt count,
+                           ndc_extent *e)
+{
+    IceTInt i, j;
+    e->any = ICET_FALSE;
+    e->everything = ICET_FALSE;
+    for (i = 0; i < count && !e->everything; i++) {
+        const IceTDouble *p = clip + 4*i;
+        IceTDouble dp = near_distance(p);
+        if (dp >= 0.0) {
+            extent_add(e, p);
+            continue;
+        }
+        for (j = 0; j < count && !e->everything; j++) {
+            const IceTDouble *q = clip + 4*j;
+            IceTDouble dq = near_distance(q);
+            IceTDouble t, crossing[4];
+            int k;
+            if (!(dq >= 0.0)) continue;
+            t = dp/(dp - dq);
+            for (k = 0; k < 4; k++) crossing[k] = p[k] + t*(q[k] - p[k]);
+            extent_add(e, crossing);
+        }
+    }
+}
+
+/* NDC coordinate to global pixels, clamped to the display so huge
+ * values stay integers (a box beyond an edge collapses onto it). */
+static IceTDouble ndc_to_pixel(IceTDouble ndc, IceTInt origin,
+                               IceTInt size)
+{
+    IceTDouble pixel = (ndc + 1.0)*0.5*size + origin;
+    IceTDouble lo = (IceTDouble)origin;
+    IceTDouble hi = (IceTDouble)origin + size;
+    return pixel < lo ? lo : (pixel > hi ? hi : pixel);
+}
+
+void icetFrameProjectBounds(const IceTInt *valid_viewport)
+{
+    IceTInt global[4] = { 0, 0, 0, 0 };
+    IceTInt num_tiles = 0, num_verts = 0, num_contained = 0;
+    IceTInt contained[4];
+    IceTDouble near_depth = -1.0, far_depth = 1.0;
+    const IceTInt *tiles;
+    IceTInt *list;
+    IceTBoolean *mask;
+    IceTInt i;
+
+    icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
+    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
+    icetGetIntegerv(ICET_NUM_BOUNDING_VERTS, &num_verts);
+    for (i = 0; i < 4; i++) contained[i] = global[i];
+
+    if (num_verts > 0) {
+        const IceTDouble *bounds = icetUnsafeStateGetDouble(
+                                                    ICET_GEOMETRY_BOUNDS);
+        IceTDouble *clip = icetGetStateBuffer(ICET_TRANSFORMED_BOUNDS,
+                       (IceTSizeType)(4*sizeof(IceTDouble)*(size_t)num_verts));
+        IceTDouble transform[16];
+        ndc_extent extent;
+        if (bounds == NULL || clip == NULL) return;
+        icetMatrixMultiply(transform,
+                           icetUnsafeStateGetDouble(ICET_PROJECTION_MATRIX),
+                           icetUnsafeStateGetDouble(ICET_MODELVIEW_MATRIX));
+        for (i = 0; i < num_verts; i++) {
+            IceTDouble v[4];
+            v[0] = bounds[3*i];
+            v[1] = bounds[3*i + 1];
+            v[2] = bounds[3*i + 2];
+            v[3] = 1.0;
+            icetMatrixVectorMultiply(clip + 4*i, transform, v);
+        }
+        project_points(clip, num_verts, &extent);
+        if (extent.everything) {
+            /* keep the whole display and depth range */
+        } else if (!extent.any) {
+            /* Everything is behind the viewer. */
+            contained[2] = 0;
+            contained[3] = 0;
+            near_depth = 1.0;
+            far_depth = 1.0;
+        } else {
+            IceTDouble x0 = floor(ndc_to_pixel(extent.min[0], global[0],
+                                               global[2]));
+            IceTDouble x1 = ceil(ndc_to_pixel(extent.max[0], global[0],
+                                              global[2]));
+            IceTDouble y0 = floor(ndc_to_pixel(extent.min[1], global[1],
+                                               global[3]));
+            IceTDouble y1 = ceil(ndc_to_pixel(extent.max[1], global[1],
+                                              global[3]));
+            IceTInt box[4];
+            box[0] = (IceTInt)x0;
+            box[1] = (IceTInt)y0;
+            box[2] = (IceTInt)(x1 - x0);
+            box[3] = (IceTInt)(y1 - y0);
+            icetIntersectViewports(box, global, contained);
+            near_depth = extent.min[2];
+            far_depth = extent.max[2];
+        }
+    }
+    if (valid_viewport != NULL) {
+        icetIntersectViewports(contained, valid_viewport, contained);
+    }
+
+    icetStateSetIntegerv(ICET_CONTAINED_VIEWPORT, 4, contained);
+    icetStateSetDouble(ICET_NEAR_DEPTH, near_depth);
+    icetStateSetDouble(ICET_FAR_DEPTH, far_depth);
+
+    tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    list = icetGetStateBuffer(ICET_CONTAINED_LIST_BUF,
+                    (IceTSizeType)(sizeof(IceTInt)*((size_t)num_tiles + 1)));
+    mask = icetGetStateBuffer(ICET_CONTAINED_MASK_BUF,
+                    (IceTSizeType)(sizeof(IceTBoolean)*((size_t)num_tiles + 1)));
+    if (list == NULL || mask == NULL) return;
+    for (i = 0; i < num_tiles; i++) {
+        const IceTInt *t = tiles + 4*i;
+        IceTBoolean hit = contained[2] > 0 && contained[3] > 0
+            && near_depth <= 1.0 && far_depth >= -1.0
+            && (IceTInt64)contained[0] < (IceTInt64)t[0] + t[2]
+            && (IceTInt64)t[0] < (IceTInt64)contained[0] + contained[2]
+            && (IceTInt64)contained[1] < (IceTInt64)t[1] + t[3]
+            && (IceTInt64)t[1] < (IceTInt64)contained[1] + contained[3];
+        mask[i] = hit;
+        if (hit) list[num_contained++] = i;
+    }
+    icetStateSetInteger(ICET_NUM_CONTAINED_TILES, num_contained);
+    icetStateSetIntegerv(ICET_CONTAINED_TILES_LIST, num_contained, list);
+    icetStateSetBooleanv(ICET_CONTAINED_TILES_MASK, num_tiles, mask);
+}

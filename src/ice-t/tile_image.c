@@ -1,0 +1,245 @@
+/* tile_image.c - a rank's own image of one tile, before compositing:
+ * rendered through the draw callback or read from the caller's buffers
+ * (icetCompositeImage).  Only the part of the tile the geometry bounds
+ * cover (ICET_CONTAINED_VIEWPORT) is read; the rest is background.
+ *
+ * With the floating viewport, geometry that spans several tiles but fits
+ * in the render size is rendered once, in a window at the corner of its
+ * bounds, and every tile is cut from that one image.
+ */
+
+#include <IceT.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevImage.h>
+#include <IceTDevMatrix.h>
+#include <IceTDevProjections.h>
+#include <IceTDevState.h>
+#include <IceTDevTiming.h>
+
+#include "frame_private.h"
+
+#include <stddef.h>
+
+/* Set while the draw callback runs: a callback asking for a tile image
+ * would otherwise render itself forever. */
+static IceTBoolean in_callback = ICET_FALSE;
+
+typedef struct {
+    IceTInt viewport[4];   /* the tile, global coordinates */
+    IceTInt region[4];     /* contained viewport within it; may be empty */
+    IceTBoolean contained; /* the bounds touch the tile */
+} tile_info;
+
+static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
+                                 const char *who)
+{
+    IceTInt num_tiles = 0;
+    IceTBoolean drawing = ICET_FALSE;
+    const IceTInt *viewports;
+    const IceTBoolean *mask;
+    const IceTInt *contained;
+    int i;
+
+    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
+    if (tile < 0 || tile >= num_tiles) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: tile %d does not exist"
+                       " (%d tiles).", who, (int)tile, (int)num_tiles);
+        return ICET_FALSE;
+    }
+    /* Only a running frame has the contained tiles, and (for
+     * icetCompositeImage) caller buffers that are still alive. */
+    icetGetBooleanv(ICET_IS_DRAWING_FRAME, &drawing);
+    if (in_callback) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s called from the draw callback.", who);
+        return ICET_FALSE;
+    }
+    if (!drawing
+        || icetStateGetNumEntries(ICET_CONTAINED_TILES_MASK) != num_tiles
+        || icetStateGetNumEntries(ICET_CONTAINED_VIEWPORT) != 4) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s called outside of a frame.", who);
+        return ICET_FALSE;
+    }
+    viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    mask = icetUnsafeStateGetBoolean(ICET_CONTAINED_TILES_MASK);
+    contained = icetUnsafeStateGetInteger(ICET_CONTAINED_VIEWPORT);
+    for (i = 0; i < 4; i++) info->viewport[i] = viewports[4*tile + i];
+    info->contained = mask[tile] ? ICET_TRUE : ICET_FALSE;
+    if (info->contained) {
+        icetIntersectViewports(contained, info->viewport, info->region);
+    } else {
+        info->region[0] = info->viewport[0];
+        info->region[1] = info->viewport[1];
+        info->region[2] = 0;
+        info->region[3] = 0;
+    }
+    return ICET_TRUE;
+}
+
+/* The region relative to a corner. */
+static void shift_viewport(const IceTInt *viewport, IceTInt x, IceTInt y,
+                           IceTInt *out)
+{
+    out[0] = viewport[0] - x;
+    out[1] = viewport[1] - y;
+    out[2] = viewport[2];
+    out[3] = viewport[3];
+}
+
+static IceTBoolean already_rendered(const IceTInt *window)
+{
+    const IceTInt *rendered;
+    if (icetStateGetType(ICET_RENDERED_VIEWPORT) != ICET_INT
+        || icetStateGetNumEntries(ICET_RENDERED_VIEWPORT) != 4) {
+        return ICET_FALSE;
+    }
+    rendered = icetUnsafeStateGetInteger(ICET_RENDERED_VIEWPORT);
+    return rendered[0] == window[0] && rendered[1] == window[1]
+        && rendered[2] == window[2] && rendered[3] == window[3];
+}
+
+/* Calls the draw callback for a render-size window of the display and
+ * returns the image, or the null image if the tile needs no rendering.
+ * source_viewport receives the tile region's place in the image. */
+static IceTImage render_tile(const tile_info *info,
+                             IceTInt *source_viewport)
+{
+    IceTInt render_width, render_height, num_contained = 0;
+    IceTInt contained[4] = { 0, 0, 0, 0 };
+    IceTInt window[4], readback[4];
+    IceTBoolean floating;
+    IceTDouble projection[16];
+    IceTDrawCallbackType callback;
+    const IceTVoid **stored;
+    IceTImage image;
+
+    if (!info->contained && !icetIsEnabled(ICET_RENDER_EMPTY_IMAGES)) {
+        return icetImageNull();
+    }
+    icetFrameRenderSize(&render_width, &render_height);
+    icetGetIntegerv(ICET_CONTAINED_VIEWPORT, contained);
+    icetGetIntegerv(ICET_NUM_CONTAINED_TILES, &num_contained);
+    floating = icetIsEnabled(ICET_FLOATING_VIEWPORT) && num_contained > 1
+        && contained[2] <= render_width && contained[3] <= render_height;
+
+    window[2] = render_width;
+    window[3] = render_height;
+    if (floating) {
+        /* The one image of this frame holds nothing for other tiles. */
+        if (!info->contained) return icetImageNull();
+        window[0] = contained[0];
+        window[1] = contained[1];
+        shift_viewport(contained, window[0], window[1], readback);
+    } else {
+        window[0] = info->viewport[0];
+        window[1] = info->viewport[1];
+        shift_viewport(info->region, window[0], window[1], readback);
+    }
+    shift_viewport(info->region, window[0], window[1], source_viewport);
+    if (floating && already_rendered(window)) {
+        return icetRetrieveStateImage(ICET_RENDER_BUFFER);
+    }
+
+    stored = icetUnsafeStateGetPointer(ICET_DRAW_FUNCTION);
+    if (stored == NULL || stored[0] == NULL) {
+        icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
+        return icetImageNull();
+    }
+    callback = (IceTDrawCallbackType)stored[0];
+    image = icetGetStateBufferImage(ICET_RENDER_BUFFER, render_width,
+                                    render_height);
+    if (icetImageIsNull(image)) return image;
+    icetGetViewportProject(window[0], window[1], window[2], window[3],
+                           projection);
+    icetMatrixPostMultiply(projection,
+                           icetUnsafeStateGetDouble(ICET_PROJECTION_MATRIX));
+
+    icetTimingRenderBegin();
+    in_callback = ICET_TRUE;
+    callback(projection, icetUnsafeStateGetDouble(ICET_MODELVIEW_MATRIX),
+             icetUnsafeStateGetFloat(ICET_BACKGROUND_COLOR), readback, image);
+    in_callback = ICET_FALSE;
+    icetTimingRenderEnd();
+    icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 4, window);
+    return image;
+}
+
+/* The image holding the tile's pixels and where they are in it; the null
+ * image when there is nothing to read. */
+static IceTImage tile_source(const tile_info *info,
+                             IceTInt *source_viewport)
+{
+    IceTBoolean pre_rendered = ICET_FALSE;
+    IceTImage source;
+
+    icetGetBooleanv(ICET_PRE_RENDERED, &pre_rendered);
+    if (!pre_rendered) {
+        source = render_tile(info, source_viewport);
+    } else if (!info->contained) {
+        source = icetImageNull();
+    } else {
+        /* The caller's buffers cover the global viewport. */
+        IceTInt global[4];
+        icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
+        shift_viewport(info->region, global[0], global[1], source_viewport);
+        source = icetRetrieveStateImage(ICET_RENDER_BUFFER);
+    }
+    if (info->region[2] < 1 || info->region[3] < 1) return icetImageNull();
+    return source;
+}
+
+IceTSparseImage
+icetGetCompressedTileImage(IceTInt tile)
+{
+    tile_info info;
+    IceTSparseImage sparse;
+    IceTImage source;
+    IceTInt source_viewport[4], target_viewport[4];
+
+    if (!get_tile_info(tile, &info, "icetGetCompressedTileImage")) {
+        return icetSparseImageNull();
+    }
+    sparse = icetGetStateBufferSparseImage(ICET_SPARSE_TILE_BUFFER,
+                                           info.viewport[2],
+                                           info.viewport[3]);
+    if (icetSparseImageIsNull(sparse)) return sparse;
+    source = tile_source(&info, source_viewport);
+    if (icetImageIsNull(source)) return sparse;  /* stays cleared */
+    shift_viewport(info.region, info.viewport[0], info.viewport[1],
+                   target_viewport);
+    icetCompressImageRegion(source, source_viewport, target_viewport,
+                            info.viewport[2], info.viewport[3], sparse);
+    return sparse;
+}
+
+void
+icetGetTileImage(IceTInt tile, IceTImage image)
+{
+    tile_info info;
+    IceTImage source;
+    IceTInt source_viewport[4], target_viewport[4];
+
+    if (!get_tile_info(tile, &info, "icetGetTileImage")) return;
+    if (icetImageIsNull(image)) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "icetGetTileImage: no image to write to.");
+        return;
+    }
+    icetImageSetDimensions(image, info.viewport[2], info.viewport[3]);
+    if (icetImageGetNumPixels(image)
+        != (IceTInt64)info.viewport[2]*info.viewport[3]) {
+        return;  /* too small: SetDimensions raised the error */
+    }
+    source = tile_source(&info, source_viewport);
+    if (icetImageIsNull(source)) {
+        icetClearImage(image);
+        return;
+    }
+    shift_viewport(info.region, info.viewport[0], info.viewport[1],
+                   target_viewport);
+    icetTimingBufferReadBegin();
+    icetImageCopyRegion(source, source_viewport, image, target_viewport);
+    icetImageClearAroundRegion(image, target_viewport);
+    icetTimingBufferReadEnd();
+}

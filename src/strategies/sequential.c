@@ -1,0 +1,137 @@
+/* sequential.c - the SEQUENTIAL strategy: the tiles one after another,
+ * each composited by every rank with the single-image strategy and then
+ * collected on the tile's display rank.
+ *
+ * Per tile: compress this rank's image of the tile, composite it with the
+ * compose group (the composite order if ordered compositing is on, else
+ * rank order), and gather the pieces on the display rank.  Without
+ * ICET_COLLECT_IMAGES (one tile only) each rank keeps its piece, and
+ * ICET_VALID_PIXELS_OFFSET/NUM say where it is in the returned image.
+ */
+
+#include <IceT.h>
+#include <IceTDevCommunication.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevImage.h>
+#include <IceTDevState.h>
+#include <IceTDevStrategySelect.h>
+#include <IceTDevTiming.h>
+
+#include "common.h"
+#include "../ice-t/frame_private.h"
+
+#include <stddef.h>
+
+#define SEQUENTIAL_RESULT_BUF ICET_STRATEGY_BUFFER_0
+#define SEQUENTIAL_GROUP_BUF  ICET_STRATEGY_BUFFER_1
+
+/* The compose group: ranks front-most first. */
+static const IceTInt *compose_group(IceTInt num_proc)
+{
+    IceTBoolean supports_ordering = ICET_FALSE;
+    IceTInt *group;
+    IceTInt i;
+
+    icetGetBooleanv(ICET_STRATEGY_SUPPORTS_ORDERING, &supports_ordering);
+    if (icetIsEnabled(ICET_ORDERED_COMPOSITE) && supports_ordering) {
+        return icetUnsafeStateGetInteger(ICET_COMPOSITE_ORDER);
+    }
+    group = icetGetStateBuffer(SEQUENTIAL_GROUP_BUF,
+                        (IceTSizeType)(sizeof(IceTInt)*(size_t)num_proc));
+    if (group == NULL) return NULL;
+    for (i = 0; i < num_proc; i++) group[i] = i;
+    return group;
+}
+
+static void set_valid_pixels(IceTInt tile, IceTSizeType offset,
+                             IceTSizeType num)
+{
+    icetStateSetInteger(ICET_VALID_PIXELS_TILE, tile);
+    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, offset);
+    icetStateSetInteger(ICET_VALID_PIXELS_NUM, num);
+}
+
+IceTImage icetSequentialCompose(void)
+{
+    IceTInt num_tiles = 0, num_proc = 0, rank = 0;
+    IceTEnum si_strategy = ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC;
+    IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
+    IceTBoolean correct = ICET_FALSE;
+    const IceTInt *group;
+    const IceTInt *tiles;
+    const IceTInt *display_nodes;
+    IceTImage result = icetImageNull();
+    IceTInt tile;
+
+    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    icetGetIntegerv(ICET_RANK, &rank);
+    icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &si_strategy);
+    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
+    group = compose_group(num_proc);
+    if (group == NULL) return result;
+    if (!collect && num_tiles > 1) {
+        icetRaiseWarning(ICET_INVALID_OPERATION,
+                         "The sequential strategy collects the images of"
+                         " several tiles even without ICET_COLLECT_IMAGES.");
+        collect = ICET_TRUE;
+    }
+    tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    set_valid_pixels(-1, 0, 0);
+
+    for (tile = 0; tile < num_tiles; tile++) {
+        const IceTInt width = tiles[4*tile + 2];
+        const IceTInt height = tiles[4*tile + 3];
+        const IceTInt display = display_nodes[tile];
+        IceTInt dest = icetFindRankInGroup(group, num_proc, display);
+        IceTSparseImage input = icetGetCompressedTileImage(tile);
+        IceTSparseImage piece;
+        IceTSizeType offset = 0;
+        IceTSizeType num_pixels;
+
+        if (icetSparseImageIsNull(input) || dest < 0) {
+            icetRaiseError(ICET_SANITY_CHECK_FAIL,
+                           "No image or no display rank for tile %d.",
+                           (int)tile);
+            return icetImageNull();
+        }
+        icetInvokeSingleImageStrategy(si_strategy, group, num_proc, dest,
+                                      input, &piece, &offset);
+        num_pixels = icetSparseImageGetNumPixels(piece);
+
+        if (collect) {
+            IceTImage tile_image = icetImageNull();
+            if (rank == display) {
+                tile_image = icetGetStateBufferImage(SEQUENTIAL_RESULT_BUF,
+                                                     width, height);
+            }
+            icetSingleImageCollect(group, num_proc, dest, piece, offset,
+                                   tile_image);
+            if (rank == display) {
+                if (correct) {
+                    icetTimingBlendBegin();
+                    icetImageCorrectBackground(tile_image);
+                    icetTimingBlendEnd();
+                }
+                set_valid_pixels(tile, 0, width*height);
+                result = tile_image;
+            }
+        } else {
+            /* One tile: keep the piece where it belongs; the rest of the
+             * image is undefined. */
+            result = icetGetStateBufferImage(SEQUENTIAL_RESULT_BUF,
+                                             width, height);
+            if (num_pixels > 0 && !icetImageIsNull(result)) {
+                if (correct) {
+                    icetDecompressSubImageCorrectBackground(piece, offset,
+                                                            result);
+                } else {
+                    icetDecompressSubImage(piece, offset, result);
+                }
+                set_valid_pixels(tile, offset, num_pixels);
+            }
+        }
+    }
+    return result;
+}
