@@ -160,8 +160,13 @@ void icetSingleImageCollect(const IceTInt *compose_group,
 
 /* Signature of every single-image strategy (see IceTDevStrategySelect.h);
  * arguments are checked by icetInvokeSingleImageStrategy. */
-/* The multi-tile strategies, run by icetInvokeStrategy during a frame. */
+/* The multi-tile strategies, run by icetInvokeStrategy during a frame
+ * (one file each). */
 IceTImage icetSequentialCompose(void);
+IceTImage icetDirectCompose(void);
+IceTImage icetSplitCompose(void);
+IceTImage icetReduceCompose(void);
+IceTImage icetVtreeCompose(void);
 
 void icetAutomaticCompose(const IceTInt *compose_group, IceTInt group_size,
                           IceTInt image_dest, IceTSparseImage input_image,
