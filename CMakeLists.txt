@@ -143,6 +143,7 @@ endif()
 option(ICET_BUILD_MAINJOB "Build the main job (tests/mainjob)" ${icet_top_level})
 if(ICET_USE_MPI AND ICET_BUILD_MAINJOB)
   add_subdirectory(tests/mainjob)
+  add_subdirectory(tests/bench)
 endif()
 
 # Last, so that IceTConfig.cmake records the final MPIEXEC_PREFLAGS.

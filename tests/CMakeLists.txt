@@ -14,6 +14,13 @@ file(GLOB TH_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/t_*.c)
 file(GLOB TH_ALL_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+
+# The main job's scene library (tests/scene); its tests need it.
+add_subdirectory(scene)
+if(NOT TARGET icetScene)
+  list(FILTER TH_TEST_SOURCES EXCLUDE REGEX "/t_scene[^/]*\\.c$")
+  list(FILTER TH_ALL_SOURCES EXCLUDE REGEX "/t_scene[^/]*\\.c$")
+endif()
 list(SORT TH_TEST_SOURCES)
 
 # The table of test functions, from the file names.  file(CONFIGURE) only
@@ -41,6 +48,9 @@ target_include_directories(icetTests PRIVATE
   ${PROJECT_SOURCE_DIR}/src/ice-t)
 target_compile_options(icetTests PRIVATE ${ICET_WARNING_FLAGS})
 target_link_libraries(icetTests PRIVATE IceTMPI IceTCore MPI::MPI_C m)
+if(TARGET icetScene)
+  target_link_libraries(icetTests PRIVATE icetScene)
+endif()
 
 # mpiexec flags.  Open MPI refuses root and more ranks than cores without
 # the first two; the last two keep oversubscribed ranks from spinning and

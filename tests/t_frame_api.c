@@ -11,6 +11,7 @@
 #include <IceTDevMatrix.h>
 #include <IceTDevProjections.h>
 #include <IceTDevState.h>
+#include <IceTDevStrategySelect.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -178,11 +179,36 @@ static void check_strategies(void)
     TH_CHECK_INT(flag, ICET_TRUE);
     icetStrategy((IceTEnum)0x6099);
     TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
-    /* Not implemented yet: refused, not pretended. */
-    icetStrategy(ICET_STRATEGY_DIRECT);
-    TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
-    icetStrategy(ICET_STRATEGY_VTREE);
-    TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
+    /* Every multi-tile strategy with its name and ordering support; one
+     * this build lacks is refused (not pretended) and changes nothing. */
+    {
+        static const struct { IceTEnum e; const char *name; IceTBoolean ord; }
+        tile_strategies[] = {
+            { ICET_STRATEGY_DIRECT, "Direct", ICET_TRUE },
+            { ICET_STRATEGY_SPLIT, "Split", ICET_FALSE },
+            { ICET_STRATEGY_REDUCE, "Reduce", ICET_TRUE },
+            { ICET_STRATEGY_VTREE, "Virtual Tree", ICET_FALSE },
+            { ICET_STRATEGY_SEQUENTIAL, "Sequential", ICET_TRUE },
+        };
+        int k;
+        for (k = 0; k < 5; k++) {
+            IceTEnum before;
+            icetGetEnumv(ICET_STRATEGY, &before);
+            icetStrategy(tile_strategies[k].e);
+            if (icetStrategyValid(tile_strategies[k].e)) {
+                TH_CHECK_NO_ICET_ERROR();
+                TH_CHECK(same_string(icetGetStrategyName(),
+                                     tile_strategies[k].name),
+                         "name of %s", tile_strategies[k].name);
+                icetGetBooleanv(ICET_STRATEGY_SUPPORTS_ORDERING, &flag);
+                TH_CHECK_INT(flag, tile_strategies[k].ord);
+            } else {
+                TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
+                icetGetEnumv(ICET_STRATEGY, &e);
+                TH_CHECK_INT(e, before);
+            }
+        }
+    }
     icetGetEnumv(ICET_STRATEGY, &e);
     TH_CHECK_INT(e, ICET_STRATEGY_SEQUENTIAL);
     icetGetBooleanv(ICET_STRATEGY_SUPPORTS_ORDERING, &flag);

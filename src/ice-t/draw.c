@@ -1,8 +1,10 @@
 /* draw.c - what a frame is drawn with: the draw callback, the strategies,
- * the composite order and the geometry bounds.
+ * the composite order, the geometry bounds and the data replication
+ * groups.
  */
 
 #include <IceT.h>
+#include <IceTDevCommunication.h>
 #include <IceTDevDiagnostics.h>
 #include <IceTDevState.h>
 #include <IceTDevStrategySelect.h>
@@ -187,4 +189,65 @@ icetBoundingBoxf(IceTFloat x_min, IceTFloat x_max,
                       IceTFloat z_min, IceTFloat z_max)
 {
     icetBoundingBoxd(x_min, x_max, y_min, y_max, z_min, z_max);
+}
+
+/* ---- Data replication ---------------------------------------------------- */
+
+void
+icetDataReplicationGroup(IceTInt size, const IceTInt *processes)
+{
+    IceTInt num_proc = 0, rank = 0;
+    IceTBoolean found = ICET_FALSE;
+    IceTInt i;
+
+    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    icetGetIntegerv(ICET_RANK, &rank);
+    if (size < 1 || size > num_proc || processes == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Data replication group of %d ranks (%p) on %d"
+                       " processes.", (int)size, (const void *)processes,
+                       (int)num_proc);
+        return;
+    }
+    for (i = 0; i < size; i++) {
+        if (processes[i] < 0 || processes[i] >= num_proc) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "Data replication group entry %d is rank %d of"
+                           " %d.", (int)i, (int)processes[i], (int)num_proc);
+            return;
+        }
+        if (processes[i] == rank) found = ICET_TRUE;
+    }
+    if (!found) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Rank %d is not in its own data replication group.",
+                       (int)rank);
+        return;
+    }
+    icetStateSetIntegerv(ICET_DATA_REPLICATION_GROUP, size, processes);
+    icetStateSetInteger(ICET_DATA_REPLICATION_GROUP_SIZE, size);
+}
+
+void
+icetDataReplicationGroupColor(IceTInt color)
+{
+    IceTInt num_proc = 0;
+    IceTInt *colors, *group;
+    IceTInt size = 0;
+    IceTInt i;
+
+    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    if (num_proc < 1) return;
+    colors = icetGetStateBuffer(ICET_STRATEGY_BUFFER_0,
+                        (IceTSizeType)(sizeof(IceTInt)*(size_t)num_proc));
+    group = icetGetStateBuffer(ICET_STRATEGY_BUFFER_1,
+                        (IceTSizeType)(sizeof(IceTInt)*(size_t)num_proc));
+    if (colors == NULL || group == NULL) return;
+    /* Collective: every rank learns every colour and keeps the ranks of
+     * its own, in rank order. */
+    icetCommAllgather(&color, 1, ICET_INT, colors);
+    for (i = 0; i < num_proc; i++) {
+        if (colors[i] == color) group[size++] = i;
+    }
+    icetDataReplicationGroup(size, group);
 }

@@ -11,6 +11,7 @@
  */
 
 #include <IceT.h>
+#include <IceTDevCommunication.h>
 #include <IceTDevDiagnostics.h>
 #include <IceTDevImage.h>
 #include <IceTDevMatrix.h>
@@ -130,6 +131,46 @@ static void store_background(const IceTFloat *requested)
     }
 }
 
+/* Every rank's contained-tile mask (a row per rank), how many ranks
+ * contribute to each tile and the sum of those counts: what the
+ * multi-tile strategies plan with.  SEQUENTIAL composites every tile on
+ * every rank and needs none of it. */
+static void gather_contained_masks(void)
+{
+    IceTEnum strategy = 0;
+    IceTInt num_tiles = get_int(ICET_NUM_TILES);
+    IceTInt num_proc = get_int(ICET_NUM_PROCESSES);
+    const IceTBoolean *mine;
+    IceTBoolean *all;
+    IceTInt *counts;
+    IceTInt total = 0;
+    IceTInt tile, rank;
+
+    icetGetEnumv(ICET_STRATEGY, &strategy);
+    if (strategy == ICET_STRATEGY_SEQUENTIAL) return;
+    if ((IceTInt64)num_tiles*num_proc > 0x7FFFFFFF) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%d tiles on %d ranks: too many"
+                       " contained-tile flags.", (int)num_tiles,
+                       (int)num_proc);
+        return;
+    }
+    all = icetStateAllocateBoolean(ICET_ALL_CONTAINED_TILES_MASKS,
+                                   num_tiles*num_proc);
+    counts = icetStateAllocateInteger(ICET_TILE_CONTRIB_COUNTS, num_tiles);
+    if (all == NULL || counts == NULL) return;
+    mine = icetUnsafeStateGetBoolean(ICET_CONTAINED_TILES_MASK);
+    icetCommAllgather(mine, num_tiles, ICET_BOOLEAN, all);
+    for (tile = 0; tile < num_tiles; tile++) {
+        IceTInt count = 0;
+        for (rank = 0; rank < num_proc; rank++) {
+            if (all[rank*num_tiles + tile]) count++;
+        }
+        counts[tile] = count;
+        total += count;
+    }
+    icetStateSetInteger(ICET_TOTAL_IMAGE_COUNT, total);
+}
+
 /* Runs the strategy with the frame state already set; returns the
  * finished image of the displayed tile (or a slice, or null). */
 static IceTImage run_strategy(void)
@@ -174,6 +215,7 @@ static IceTImage draw_frame(const IceTInt *valid_viewport)
 
     icetStateSetInteger(ICET_FRAME_COUNT, get_int(ICET_FRAME_COUNT) + 1);
     icetFrameProjectBounds(valid_viewport);
+    gather_contained_masks();
     image = run_strategy();
 
     icetTimingDrawFrameEnd();

@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 void icetGetViewportProject(IceTInt x, IceTInt y,
                             IceTSizeType width, IceTSizeType height,
@@ -189,19 +190,140 @@ static IceTDouble ndc_to_pixel(IceTDouble ndc, IceTInt origin,
     return pixel < lo ? lo : (pixel > hi ? hi : pixel);
 }
 
-void icetFrameProjectBounds(const IceTInt *valid_viewport)
+static IceTInt get_int(IceTEnum pname)
 {
-    IceTInt global[4] = { 0, 0, 0, 0 };
-    IceTInt num_tiles = 0, num_verts = 0, num_contained = 0;
-    IceTInt contained[4];
-    IceTDouble near_depth = -1.0, far_depth = 1.0;
-    const IceTInt *tiles;
+    IceTInt value = 0;
+    icetGetIntegerv(pname, &value);
+    return value;
+}
+
+/* Sets the contained tiles (count, list, mask) for a contained viewport
+ * and depth range.  Returns 0 if out of memory. */
+static int find_contained_tiles(const IceTInt *contained,
+                                IceTDouble near_depth, IceTDouble far_depth)
+{
+    IceTInt num_tiles = get_int(ICET_NUM_TILES);
+    IceTInt num_contained = 0;
+    const IceTInt *tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     IceTInt *list;
     IceTBoolean *mask;
     IceTInt i;
 
+    list = icetGetStateBuffer(ICET_CONTAINED_LIST_BUF,
+                    (IceTSizeType)(sizeof(IceTInt)*((size_t)num_tiles + 1)));
+    mask = icetGetStateBuffer(ICET_CONTAINED_MASK_BUF,
+                    (IceTSizeType)(sizeof(IceTBoolean)*((size_t)num_tiles + 1)));
+    if (list == NULL || mask == NULL) return 0;
+    for (i = 0; i < num_tiles; i++) {
+        const IceTInt *t = tiles + 4*i;
+        IceTBoolean hit = contained[2] > 0 && contained[3] > 0
+            && near_depth <= 1.0 && far_depth >= -1.0
+            && (IceTInt64)contained[0] < (IceTInt64)t[0] + t[2]
+            && (IceTInt64)t[0] < (IceTInt64)contained[0] + contained[2]
+            && (IceTInt64)contained[1] < (IceTInt64)t[1] + t[3]
+            && (IceTInt64)t[1] < (IceTInt64)contained[1] + contained[3];
+        mask[i] = hit;
+        if (hit) list[num_contained++] = i;
+    }
+    icetStateSetInteger(ICET_NUM_CONTAINED_TILES, num_contained);
+    icetStateSetIntegerv(ICET_CONTAINED_TILES_LIST, num_contained, list);
+    icetStateSetBooleanv(ICET_CONTAINED_TILES_MASK, num_tiles, mask);
+    return 1;
+}
+
+/* The ranks of a data replication group hold the same geometry, so each
+ * renders only its share: with at least as many contained tiles as
+ * members, a run of whole tiles each; otherwise a strip of the region
+ * (contained viewport within the contained tiles), cut across its longer
+ * side.  A member left without pixels contains nothing. */
+static void share_with_replicas(IceTInt *contained, IceTDouble near_depth,
+                                IceTDouble far_depth)
+{
+    const IceTInt *group = icetUnsafeStateGetInteger(
+                                                ICET_DATA_REPLICATION_GROUP);
+    const IceTInt *tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    IceTInt group_size = get_int(ICET_DATA_REPLICATION_GROUP_SIZE);
+    IceTInt num_contained = get_int(ICET_NUM_CONTAINED_TILES);
+    IceTInt num_tiles = get_int(ICET_NUM_TILES);
+    IceTInt rank = get_int(ICET_RANK);
+    IceTInt member = -1;
+    IceTInt i;
+
+    for (i = 0; i < group_size; i++) {
+        if (group[i] == rank) member = i;
+    }
+    if (member < 0 || num_contained < 1) return;
+
+    if (num_contained >= group_size) {
+        const IceTInt *list = icetUnsafeStateGetInteger(
+                                                ICET_CONTAINED_TILES_LIST);
+        IceTInt first = (IceTInt)((IceTInt64)member*num_contained/group_size);
+        IceTInt end = (IceTInt)((IceTInt64)(member + 1)*num_contained
+                                /group_size);
+        IceTInt *mine = icetGetStateBuffer(ICET_DATA_REP_GROUP_BUF,
+                    (IceTSizeType)(sizeof(IceTInt)*((size_t)num_tiles + 1)));
+        IceTBoolean *mask = icetGetStateBuffer(ICET_CONTAINED_MASK_BUF,
+                    (IceTSizeType)(sizeof(IceTBoolean)*((size_t)num_tiles + 1)));
+        if (mine == NULL || mask == NULL) return;
+        for (i = 0; i < num_tiles; i++) mask[i] = ICET_FALSE;
+        for (i = first; i < end; i++) {
+            mine[i - first] = list[i];
+            mask[list[i]] = ICET_TRUE;
+        }
+        icetStateSetInteger(ICET_NUM_CONTAINED_TILES, end - first);
+        icetStateSetIntegerv(ICET_CONTAINED_TILES_LIST, end - first, mine);
+        icetStateSetBooleanv(ICET_CONTAINED_TILES_MASK, num_tiles, mask);
+    } else {
+        const IceTInt *list = icetUnsafeStateGetInteger(
+                                                ICET_CONTAINED_TILES_LIST);
+        IceTInt64 x0 = INT64_MAX, y0 = INT64_MAX, x1 = INT64_MIN,
+                  y1 = INT64_MIN;
+        IceTInt box[4], region[4];
+        for (i = 0; i < num_contained; i++) {
+            const IceTInt *t = tiles + 4*list[i];
+            if (t[0] < x0) x0 = t[0];
+            if (t[1] < y0) y0 = t[1];
+            if ((IceTInt64)t[0] + t[2] > x1) x1 = (IceTInt64)t[0] + t[2];
+            if ((IceTInt64)t[1] + t[3] > y1) y1 = (IceTInt64)t[1] + t[3];
+        }
+        box[0] = (IceTInt)x0;
+        box[1] = (IceTInt)y0;
+        box[2] = (IceTInt)(x1 - x0);
+        box[3] = (IceTInt)(y1 - y0);
+        icetIntersectViewports(contained, box, region);
+        if (region[2] >= region[3]) {
+            IceTInt lo = (IceTInt)((IceTInt64)member*region[2]/group_size);
+            IceTInt hi = (IceTInt)((IceTInt64)(member + 1)*region[2]
+                                   /group_size);
+            region[0] += lo;
+            region[2] = hi - lo;
+        } else {
+            IceTInt lo = (IceTInt)((IceTInt64)member*region[3]/group_size);
+            IceTInt hi = (IceTInt)((IceTInt64)(member + 1)*region[3]
+                                   /group_size);
+            region[1] += lo;
+            region[3] = hi - lo;
+        }
+        for (i = 0; i < 4; i++) contained[i] = region[i];
+        find_contained_tiles(contained, near_depth, far_depth);
+    }
+    if (get_int(ICET_NUM_CONTAINED_TILES) == 0) {
+        contained[0] = -10000;
+        contained[1] = -10000;
+        contained[2] = 0;
+        contained[3] = 0;
+    }
+}
+
+void icetFrameProjectBounds(const IceTInt *valid_viewport)
+{
+    IceTInt global[4] = { 0, 0, 0, 0 };
+    IceTInt num_verts = 0;
+    IceTInt contained[4];
+    IceTDouble near_depth = -1.0, far_depth = 1.0;
+    IceTInt i;
+
     icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
-    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
     icetGetIntegerv(ICET_NUM_BOUNDING_VERTS, &num_verts);
     for (i = 0; i < 4; i++) contained[i] = global[i];
 
@@ -256,28 +378,11 @@ void icetFrameProjectBounds(const IceTInt *valid_viewport)
         icetIntersectViewports(contained, valid_viewport, contained);
     }
 
-    icetStateSetIntegerv(ICET_CONTAINED_VIEWPORT, 4, contained);
     icetStateSetDouble(ICET_NEAR_DEPTH, near_depth);
     icetStateSetDouble(ICET_FAR_DEPTH, far_depth);
-
-    tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
-    list = icetGetStateBuffer(ICET_CONTAINED_LIST_BUF,
-                    (IceTSizeType)(sizeof(IceTInt)*((size_t)num_tiles + 1)));
-    mask = icetGetStateBuffer(ICET_CONTAINED_MASK_BUF,
-                    (IceTSizeType)(sizeof(IceTBoolean)*((size_t)num_tiles + 1)));
-    if (list == NULL || mask == NULL) return;
-    for (i = 0; i < num_tiles; i++) {
-        const IceTInt *t = tiles + 4*i;
-        IceTBoolean hit = contained[2] > 0 && contained[3] > 0
-            && near_depth <= 1.0 && far_depth >= -1.0
-            && (IceTInt64)contained[0] < (IceTInt64)t[0] + t[2]
-            && (IceTInt64)t[0] < (IceTInt64)contained[0] + contained[2]
-            && (IceTInt64)contained[1] < (IceTInt64)t[1] + t[3]
-            && (IceTInt64)t[1] < (IceTInt64)contained[1] + contained[3];
-        mask[i] = hit;
-        if (hit) list[num_contained++] = i;
+    if (!find_contained_tiles(contained, near_depth, far_depth)) return;
+    if (get_int(ICET_DATA_REPLICATION_GROUP_SIZE) > 1) {
+        share_with_replicas(contained, near_depth, far_depth);
     }
-    icetStateSetInteger(ICET_NUM_CONTAINED_TILES, num_contained);
-    icetStateSetIntegerv(ICET_CONTAINED_TILES_LIST, num_contained, list);
-    icetStateSetBooleanv(ICET_CONTAINED_TILES_MASK, num_tiles, mask);
+    icetStateSetIntegerv(ICET_CONTAINED_VIEWPORT, 4, contained);
 }

@@ -34,7 +34,7 @@ static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
                                  const char *who)
 {
     IceTInt num_tiles = 0;
-    IceTBoolean drawing = ICET_FALSE;
+    IceTBoolean drawing = ICET_FALSE, pre_rendered = ICET_FALSE;
     const IceTInt *viewports;
     const IceTBoolean *mask;
     const IceTInt *contained;
@@ -46,16 +46,21 @@ static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
                        " (%d tiles).", who, (int)tile, (int)num_tiles);
         return ICET_FALSE;
     }
-    /* Only a running frame has the contained tiles, and (for
-     * icetCompositeImage) caller buffers that are still alive. */
+    /* The contained tiles come from a frame.  After one, the callback
+     * may render again (tests set ICET_CONTAINED_VIEWPORT by hand and
+     * ask for a tile), but the caller's buffers of icetCompositeImage
+     * are gone by then. */
     icetGetBooleanv(ICET_IS_DRAWING_FRAME, &drawing);
     if (in_callback) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s called from the draw callback.", who);
         return ICET_FALSE;
     }
-    if (!drawing
+    if (!drawing) icetGetBooleanv(ICET_PRE_RENDERED, &pre_rendered);
+    if ((!drawing && (pre_rendered
+                      || icetStateGetType(ICET_PRE_RENDERED) != ICET_BOOLEAN))
         || icetStateGetNumEntries(ICET_CONTAINED_TILES_MASK) != num_tiles
+        || icetStateGetType(ICET_CONTAINED_VIEWPORT) != ICET_INT
         || icetStateGetNumEntries(ICET_CONTAINED_VIEWPORT) != 4) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s called outside of a frame.", who);
@@ -65,7 +70,16 @@ static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
     mask = icetUnsafeStateGetBoolean(ICET_CONTAINED_TILES_MASK);
     contained = icetUnsafeStateGetInteger(ICET_CONTAINED_VIEWPORT);
     for (i = 0; i < 4; i++) info->viewport[i] = viewports[4*tile + i];
-    info->contained = mask[tile] ? ICET_TRUE : ICET_FALSE;
+    if (drawing) {
+        info->contained = mask[tile] ? ICET_TRUE : ICET_FALSE;
+    } else {
+        /* Outside a frame the viewport may have been set by hand: it
+         * alone decides, and the last frame's render is stale. */
+        IceTInt overlap[4];
+        icetIntersectViewports(contained, info->viewport, overlap);
+        info->contained = overlap[2] > 0 && overlap[3] > 0;
+        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
+    }
     if (info->contained) {
         icetIntersectViewports(contained, info->viewport, info->region);
     } else {

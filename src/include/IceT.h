@@ -485,6 +485,13 @@ ICET_EXPORT void icetCompositeOrder(const IceTInt *process_ranks);
 
 ICET_EXPORT void icetDrawCallback(IceTDrawCallbackType callback);
 
+/* Ranks holding the same geometry (this rank among them) share the
+ * rendering of it.  The Color form is collective: ranks passing the same
+ * colour form one group. */
+ICET_EXPORT void icetDataReplicationGroup(IceTInt size,
+                                          const IceTInt *processes);
+ICET_EXPORT void icetDataReplicationGroupColor(IceTInt color);
+
 /* Collective.  Renders through the draw callback and composites; returns
  * the image of the tile this rank displays (memory owned by the context,
  * valid until the next frame).  NULL matrices are the identity; a NULL

@@ -173,11 +173,11 @@ static const struct {
     IceTTileComposeFunction compose;   /* NULL: not implemented yet */
 } tile_strategies[] = {
     /* One line each; NULL until the strategy's file provides it. */
-    { ICET_STRATEGY_DIRECT,     "Direct",       ICET_TRUE,  NULL },
+    { ICET_STRATEGY_DIRECT,     "Direct",       ICET_TRUE,  icetDirectCompose },
     { ICET_STRATEGY_SEQUENTIAL, "Sequential",   ICET_TRUE,  icetSequentialCompose },
-    { ICET_STRATEGY_SPLIT,      "Split",        ICET_FALSE, NULL },
-    { ICET_STRATEGY_REDUCE,     "Reduce",       ICET_TRUE,  NULL },
-    { ICET_STRATEGY_VTREE,      "Virtual Tree", ICET_FALSE, NULL },
+    { ICET_STRATEGY_SPLIT,      "Split",        ICET_FALSE, icetSplitCompose },
+    { ICET_STRATEGY_REDUCE,     "Reduce",       ICET_TRUE,  icetReduceCompose },
+    { ICET_STRATEGY_VTREE,      "Virtual Tree", ICET_FALSE, icetVtreeCompose },
 };
 
 #define NUM_TILE_STRATEGIES (sizeof(tile_strategies)/sizeof(tile_strategies[0]))

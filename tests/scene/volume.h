@@ -27,7 +27,7 @@ typedef struct scene_volume_params {
     int modes_3d;      /* waves of the mixing spectrum, 0..256 */
 } scene_volume_params;
 
-/* 256^3 nodes, seed 1, mixing layer 0.4 of the height, 32 + 48 modes. */
+/* 256^3 nodes, seed 1, mixing layer 0.6 of the height, 32 + 48 modes. */
 void scene_volume_params_default(scene_volume_params *p);
 
 /* A box of nodes with its samples. */

@@ -79,6 +79,10 @@ typedef void (*conf_fn_icetCompositeMode)(IceTEnum mode);
 static const conf_fn_icetCompositeMode conf_p_icetCompositeMode = icetCompositeMode;
 typedef void (*conf_fn_icetCompositeOrder)(const IceTInt *process_ranks);
 static const conf_fn_icetCompositeOrder conf_p_icetCompositeOrder = icetCompositeOrder;
+typedef void (*conf_fn_icetDataReplicationGroup)(IceTInt size, const IceTInt *processes);
+static const conf_fn_icetDataReplicationGroup conf_p_icetDataReplicationGroup = icetDataReplicationGroup;
+typedef void (*conf_fn_icetDataReplicationGroupColor)(IceTInt color);
+static const conf_fn_icetDataReplicationGroupColor conf_p_icetDataReplicationGroupColor = icetDataReplicationGroupColor;
 typedef void (*conf_fn_icetDrawCallback)(IceTDrawCallbackType callback);
 static const conf_fn_icetDrawCallback conf_p_icetDrawCallback = icetDrawCallback;
 typedef IceTImage (*conf_fn_icetDrawFrame)(const IceTDouble *projection_matrix, const IceTDouble *modelview_matrix, const IceTFloat *background_color);
@@ -382,6 +386,8 @@ int conf_header_IceT(void)
             { "icetGetSingleImageStrategyName", (conf_any_fn)conf_p_icetGetSingleImageStrategyName },
             { "icetCompositeMode", (conf_any_fn)conf_p_icetCompositeMode },
             { "icetCompositeOrder", (conf_any_fn)conf_p_icetCompositeOrder },
+            { "icetDataReplicationGroup", (conf_any_fn)conf_p_icetDataReplicationGroup },
+            { "icetDataReplicationGroupColor", (conf_any_fn)conf_p_icetDataReplicationGroupColor },
             { "icetDrawCallback", (conf_any_fn)conf_p_icetDrawCallback },
             { "icetDrawFrame", (conf_any_fn)conf_p_icetDrawFrame },
             { "icetCompositeImage", (conf_any_fn)conf_p_icetCompositeImage },

@@ -1,0 +1,207 @@
+/* direct.c - the DIRECT strategy: every rank sends its compressed image of
+ * each tile its geometry touches straight to the tile's display rank,
+ * which composites them front to back (the composite order when ordered
+ * compositing is on, else rank order) and decompresses the result.
+ *
+ * Who sends what follows from everyone's contained-tile masks, so ranks
+ * whose geometry misses a tile send nothing for it and a tile nobody
+ * touches is plain background.  All sends are posted before the display
+ * rank blocks in its receives (see tile_exchange.h), so ranks that are
+ * both senders and display ranks cannot deadlock.  The image is always
+ * on the display rank, so ICET_COLLECT_IMAGES changes nothing here;
+ * other ranks get the null image.
+ */
+
+#include <IceT.h>
+#include <IceTDevCommunication.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevImage.h>
+#include <IceTDevState.h>
+
+#include "common.h"
+#include "tile_exchange.h"
+#include "tile_masks.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#define DIRECT_RESULT_BUF   ICET_STRATEGY_BUFFER_0
+#define DIRECT_SEND_BUF     ICET_STRATEGY_BUFFER_1
+#define DIRECT_REQUEST_BUF  ICET_STRATEGY_BUFFER_2
+#define DIRECT_RECV_BUF_A   ICET_STRATEGY_BUFFER_3
+#define DIRECT_RECV_BUF_B   ICET_STRATEGY_BUFFER_4
+#define DIRECT_CHAIN_BUF_A  ICET_STRATEGY_BUFFER_5
+#define DIRECT_CHAIN_BUF_B  ICET_STRATEGY_BUFFER_6
+#define DIRECT_ORDER_BUF    ICET_STRATEGY_BUFFER_7
+
+/* Sent in place of an image that could not be made, so that the display
+ * rank still gets its message (and rejects it) instead of waiting. */
+static const IceTInt no_image[8] = { 0 };
+
+typedef struct {
+    IceTInt num_tiles, num_proc, rank;
+    const IceTInt *viewports;      /* x, y, w, h per tile */
+    const IceTInt *display_nodes;
+    const IceTBoolean *masks;      /* row per rank */
+} direct_frame;
+
+/* Bytes of the slab that holds this rank's images until they are sent:
+ * the bound of each contained tile, 8-byte aligned.  -1 on overflow. */
+static IceTSizeType slab_size(const direct_frame *f)
+{
+    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    IceTInt64 total = 0;
+    IceTInt tile;
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        IceTSizeType bound;
+        if (!mine[tile]) continue;
+        bound = icetSparseImageBufferSize(f->viewports[4*tile + 2],
+                                          f->viewports[4*tile + 3]);
+        if (bound <= 0) return -1;
+        total += (bound + 7) & ~(IceTInt64)7;
+        if (total > 0x7FFFFFFF) return -1;
+    }
+    return (IceTSizeType)total;
+}
+
+/* Compresses this rank's image of every contained tile and posts its
+ * send; returns the number of requests posted and, in *own, the image of
+ * the tile this rank displays (if it contributes to it). */
+static IceTInt post_sends(const direct_frame *f, IceTCommRequest *requests,
+                          IceTSparseImage *own)
+{
+    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
+    IceTSizeType size = slab_size(f);
+    IceTByte *slab = NULL;
+    IceTSizeType used = 0;
+    IceTInt num_requests = 0;
+    IceTInt tile;
+
+    *own = icetSparseImageNull();
+    if (size < 0) {
+        icetRaiseError(ICET_OUT_OF_MEMORY,
+                       "The images of this rank's tiles do not fit a"
+                       " buffer.");
+    } else if (size > 0) {
+        slab = icetGetStateBuffer(DIRECT_SEND_BUF, size);
+    }
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        const IceTInt width = f->viewports[4*tile + 2];
+        const IceTInt height = f->viewports[4*tile + 3];
+        const IceTInt display = f->display_nodes[tile];
+        IceTSparseImage image;
+        IceTSparseImage copy = icetSparseImageNull();
+        IceTVoid *bytes = NULL;
+        IceTSizeType num_bytes = 0;
+
+        if (!mine[tile]) {
+            /* Only for the callback's sake: nothing is sent. */
+            if (render_empty) icetGetCompressedTileImage(tile);
+            continue;
+        }
+        image = icetGetCompressedTileImage(tile);
+        if (icetSparseImageIsNull(image)) {
+            image = icetStrategyClearedImage(width, height);
+        }
+        icetSparseImagePackageForSend(image, &bytes, &num_bytes);
+        if (slab != NULL && bytes != NULL && num_bytes > 0
+            && num_bytes <= size - used) {
+            memcpy(slab + used, bytes, (size_t)num_bytes);
+            copy = icetSparseImageUnpackageFromReceive(slab + used);
+            used += (num_bytes + 7) & ~(IceTSizeType)7;
+        }
+        if (display == f->rank) {
+            *own = icetSparseImageIsNull(copy)
+                 ? icetStrategyClearedImage(width, height) : copy;
+        } else if (!icetSparseImageIsNull(copy)) {
+            requests[num_requests++] =
+                icetTileSendImage(copy, display, ICET_DIRECT_TAG);
+        } else {
+            requests[num_requests++] =
+                icetCommIsend(no_image, (IceTSizeType)sizeof(no_image),
+                              ICET_BYTE, display, ICET_DIRECT_TAG);
+        }
+    }
+    return num_requests;
+}
+
+/* The composite of every contributor's image of tile, front to back. */
+static IceTSparseImage composite_tile(const direct_frame *f, IceTInt tile,
+                                      IceTSparseImage own)
+{
+    const IceTInt width = f->viewports[4*tile + 2];
+    const IceTInt height = f->viewports[4*tile + 3];
+    const IceTInt *order = icetTileComposeOrder(DIRECT_ORDER_BUF,
+                                                f->num_proc);
+    IceTCompositeChain chain;
+    IceTInt received = 0, count = 0;
+    IceTInt i;
+
+    if (order == NULL) return icetStrategyClearedImage(width, height);
+    for (i = 0; i < f->num_proc; i++) {
+        const IceTInt from = order[i];
+        IceTSparseImage image;
+        if (from < 0 || from >= f->num_proc
+            || !f->masks[from*f->num_tiles + tile]) {
+            continue;
+        }
+        if (from == f->rank) {
+            image = own;
+        } else {
+            /* A received image is consumed by the next composite, so two
+             * buffers taken in turn suffice. */
+            image = icetTileRecvImage(received % 2 ? DIRECT_RECV_BUF_B
+                                                   : DIRECT_RECV_BUF_A,
+                                      width, height, from, ICET_DIRECT_TAG);
+            received++;
+        }
+        if (icetSparseImageIsNull(image)) continue;  /* out of memory */
+        if (count++ == 0) {
+            icetChainInit(&chain, DIRECT_CHAIN_BUF_A, DIRECT_CHAIN_BUF_B,
+                          image);
+        } else {
+            icetChainAddBack(&chain, image);
+        }
+    }
+    if (count == 0) return icetStrategyClearedImage(width, height);
+    return chain.image;
+}
+
+IceTImage icetDirectCompose(void)
+{
+    direct_frame f;
+    IceTInt tile = -1, num_requests;
+    IceTBoolean correct = ICET_FALSE;
+    IceTCommRequest *requests;
+    IceTSparseImage own;
+    IceTImage result = icetImageNull();
+
+    f.masks = icetStrategyAllTileMasks();
+    if (f.masks == NULL) return result;
+    icetGetIntegerv(ICET_NUM_TILES, &f.num_tiles);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &f.num_proc);
+    icetGetIntegerv(ICET_RANK, &f.rank);
+    icetGetIntegerv(ICET_TILE_DISPLAYED, &tile);
+    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
+    f.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    f.display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    icetTileSetValidPixels(-1, 0, 0);
+
+    requests = icetTileRequests(DIRECT_REQUEST_BUF, f.num_tiles);
+    if (requests == NULL) return result;
+    num_requests = post_sends(&f, requests, &own);
+
+    if (tile >= 0 && tile < f.num_tiles) {
+        const IceTInt width = f.viewports[4*tile + 2];
+        const IceTInt height = f.viewports[4*tile + 3];
+        IceTSparseImage composite = composite_tile(&f, tile, own);
+        result = icetGetStateBufferImage(DIRECT_RESULT_BUF, width, height);
+        if (!icetImageIsNull(result)) {
+            icetTileDecompress(composite, 0, result, correct);
+            icetTileSetValidPixels(tile, 0, width*height);
+        }
+    }
+    icetCommWaitall(num_requests, requests);
+    return result;
+}

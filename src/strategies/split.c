@@ -1,0 +1,440 @@
+/* split.c - the SPLIT strategy: the pixels of each tile are cut into
+ * pieces, one per rank of a group assigned to the tile; every contributor
+ * sends each piece of its compressed tile image to the piece's owner,
+ * owners composite what they receive (rank order: SPLIT does not order)
+ * and send the result to the display rank, which assembles the tile.
+ *
+ * Groups: each tile that some rank draws into gets one rank, its display
+ * rank, and the ranks that display no tile are shared out in proportion
+ * to the tiles' contributor counts (never more pieces than pixels).  Every rank
+ * computes the same plan from everyone's contained-tile masks, and owns
+ * at most one piece.  Without ICET_COLLECT_IMAGES the owners keep their
+ * pieces (ICET_VALID_PIXELS_* say which); a tile nobody draws into is
+ * background on its display rank either way.
+ */
+
+#include <IceT.h>
+#include <IceTDevCommunication.h>
+#include <IceTDevDiagnostics.h>
+#include <IceTDevImage.h>
+#include <IceTDevState.h>
+#include <IceTDevTiming.h>
+
+#include "common.h"
+#include "tile_exchange.h"
+#include "tile_masks.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#define SPLIT_RESULT_BUF    ICET_STRATEGY_BUFFER_0
+#define SPLIT_SEND_BUF      ICET_STRATEGY_BUFFER_1
+#define SPLIT_REQUEST_BUF   ICET_STRATEGY_BUFFER_2
+#define SPLIT_RECV_BUF_A    ICET_STRATEGY_BUFFER_3
+#define SPLIT_RECV_BUF_B    ICET_STRATEGY_BUFFER_4
+#define SPLIT_CHAIN_BUF_A   ICET_STRATEGY_BUFFER_5
+#define SPLIT_CHAIN_BUF_B   ICET_STRATEGY_BUFFER_6
+#define SPLIT_PLAN_BUF      ICET_STRATEGY_BUFFER_7
+#define SPLIT_PARTS_BUF     ICET_STRATEGY_BUFFER_8
+#define SPLIT_OFFSETS_BUF   ICET_STRATEGY_BUFFER_9
+
+/* Sent in place of a piece that could not be made (see direct.c). */
+static const IceTInt no_image[8] = { 0 };
+
+typedef struct {
+    IceTInt num_tiles, num_proc, rank;
+    const IceTInt *viewports;      /* x, y, w, h per tile */
+    const IceTInt *display_nodes;
+    const IceTBoolean *masks;      /* row per rank */
+    /* The plan: tile t has num_pieces[t] pieces, owned by
+     * owners[first_piece[t] .. + num_pieces[t]). */
+    IceTInt *num_pieces;
+    IceTInt *first_piece;
+    IceTInt *owners;
+    IceTInt my_tile, my_piece;     /* the piece this rank owns, or -1 */
+} split_frame;
+
+static IceTSizeType tile_pixels(const split_frame *f, IceTInt tile)
+{
+    return icetTileNumPixels(f->viewports[4*tile + 2],
+                             f->viewports[4*tile + 3]);
+}
+
+/* Dimensions of piece k of tile: the whole tile when it is not cut (as
+ * compressed), else a row of pixels (as icetSparseImageSplit makes). */
+static void piece_dims(const split_frame *f, IceTInt tile, IceTInt k,
+                       IceTSizeType *width, IceTSizeType *height)
+{
+    IceTInt n = f->num_pieces[tile];
+    if (n == 1) {
+        *width = f->viewports[4*tile + 2];
+        *height = f->viewports[4*tile + 3];
+    } else {
+        *width = icetTilePieceSize(tile_pixels(f, tile), n, k);
+        *height = 1;
+    }
+}
+
+/* Pieces per tile: one for every tile with contributors (its display
+ * rank), the ranks that display nothing in proportion to the contributor
+ * counts (largest remainder first). */
+static void count_pieces(split_frame *f, const IceTInt *counts)
+{
+    IceTInt total = 0, spare, given = 0;
+    IceTInt tile;
+
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        if (counts[tile] > 0) total += counts[tile];
+    }
+    /* Display ranks are never spare, even of empty tiles: they have their
+     * background to write (and a slice to show without collecting). */
+    spare = f->num_proc - f->num_tiles;
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        IceTInt extra = 0;
+        if (counts[tile] > 0 && spare > 0) {
+            extra = (IceTInt)(((IceTInt64)spare*counts[tile])/total);
+        }
+        f->num_pieces[tile] = counts[tile] > 0 ? 1 + extra : 0;
+        given += extra;
+    }
+    /* What the rounding down left goes to the largest remainders, one
+     * each (fewer than the tiles with contributors are left). */
+    while (given < spare) {
+        IceTInt best = -1;
+        IceTInt64 best_rest = -1;
+        for (tile = 0; tile < f->num_tiles; tile++) {
+            IceTInt64 share = (IceTInt64)spare*counts[tile];
+            if (counts[tile] <= 0
+                || f->num_pieces[tile] > 1 + share/total) {
+                continue;
+            }
+            if (share % total > best_rest) {
+                best_rest = share % total;
+                best = tile;
+            }
+        }
+        if (best < 0) break;
+        f->num_pieces[best]++;
+        given++;
+    }
+    /* A piece holds at least one pixel. */
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        IceTSizeType pixels = tile_pixels(f, tile);
+        if (pixels < 1) pixels = 1;
+        if (f->num_pieces[tile] > pixels) {
+            f->num_pieces[tile] = (IceTInt)pixels;
+        }
+    }
+}
+
+/* Piece 0 of each tile goes to its display rank (no message for it);
+ * the rest to the ranks that display nothing, in rank order. */
+static IceTBoolean make_plan(split_frame *f)
+{
+    const IceTInt *counts = icetUnsafeStateGetInteger(ICET_TILE_CONTRIB_COUNTS);
+    IceTInt *plan;
+    IceTInt *taken;
+    IceTInt tile, k, next = 0, num = 0;
+
+    plan = icetGetStateBuffer(SPLIT_PLAN_BUF, (IceTSizeType)(sizeof(IceTInt)
+                              *(size_t)(2*f->num_tiles + 2*f->num_proc)));
+    if (plan == NULL || counts == NULL) return ICET_FALSE;
+    f->num_pieces = plan;
+    f->first_piece = plan + f->num_tiles;
+    f->owners = plan + 2*f->num_tiles;
+    taken = plan + 2*f->num_tiles + f->num_proc;
+    memset(taken, 0, sizeof(IceTInt)*(size_t)f->num_proc);
+    count_pieces(f, counts);
+
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        f->first_piece[tile] = num;
+        num += f->num_pieces[tile];
+        taken[f->display_nodes[tile]] = 1;
+    }
+    f->my_tile = -1;
+    f->my_piece = -1;
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        for (k = 0; k < f->num_pieces[tile]; k++) {
+            IceTInt owner = f->display_nodes[tile];
+            if (k > 0) {
+                while (next < f->num_proc && taken[next]) next++;
+                if (next >= f->num_proc) {
+                    icetRaiseError(ICET_SANITY_CHECK_FAIL,
+                                   "More tile pieces than ranks.");
+                    return ICET_FALSE;
+                }
+                owner = next;
+                taken[next] = 1;
+            }
+            f->owners[f->first_piece[tile] + k] = owner;
+            if (owner == f->rank) {
+                f->my_tile = tile;
+                f->my_piece = k;
+            }
+        }
+    }
+    return ICET_TRUE;
+}
+
+/* Bytes to keep this rank's pieces until they are sent (8-byte aligned
+ * bounds), or -1 on overflow. */
+static IceTSizeType slab_size(const split_frame *f)
+{
+    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    IceTInt64 total = 0;
+    IceTInt tile;
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        IceTInt n = f->num_pieces[tile];
+        IceTSizeType width, height, bound;
+        if (!mine[tile] || n < 1) continue;
+        piece_dims(f, tile, 0, &width, &height);  /* piece 0 is largest */
+        bound = icetSparseImageBufferSize(width, height);
+        if (bound <= 0) return -1;
+        total += ((bound + 7) & ~(IceTInt64)7)*n;
+        if (total > 0x7FFFFFFF) return -1;
+    }
+    return (IceTSizeType)total;
+}
+
+/* Cuts image of tile into its pieces in slab; parts[k] (or the null image
+ * after an error). */
+static void cut_pieces(const split_frame *f, IceTInt tile,
+                       IceTSparseImage image, IceTByte *slab,
+                       IceTSparseImage *parts)
+{
+    const IceTInt n = f->num_pieces[tile];
+    const IceTSizeType pixels = tile_pixels(f, tile);
+    IceTSizeType width, height, slot;
+    IceTSizeType *offsets;
+    IceTInt k;
+
+    for (k = 0; k < n; k++) parts[k] = icetSparseImageNull();
+    piece_dims(f, tile, 0, &width, &height);
+    slot = (icetSparseImageBufferSize(width, height) + 7) & ~(IceTSizeType)7;
+    if (n == 1) {
+        IceTVoid *bytes = NULL;
+        IceTSizeType num_bytes = 0;
+        icetSparseImagePackageForSend(image, &bytes, &num_bytes);
+        if (bytes == NULL || num_bytes > slot) return;
+        memcpy(slab, bytes, (size_t)num_bytes);
+        parts[0] = icetSparseImageUnpackageFromReceive(slab);
+        return;
+    }
+    offsets = icetGetStateBuffer(SPLIT_OFFSETS_BUF,
+                            (IceTSizeType)(sizeof(IceTSizeType)*(size_t)n));
+    if (offsets == NULL) return;
+    for (k = 0; k < n; k++) {
+        parts[k] = icetSparseImageAssignBuffer(slab + k*slot, width, height);
+    }
+    icetSparseImageSplit(image, 0, n, n, parts, offsets);
+    for (k = 0; k < n; k++) {
+        /* Owners and the display rank compute the same offsets. */
+        if (offsets[k] != icetTilePieceOffset(pixels, n, k)
+            || icetSparseImageGetNumPixels(parts[k])
+                   != icetTilePieceSize(pixels, n, k)) {
+            icetRaiseError(ICET_SANITY_CHECK_FAIL,
+                           "Piece %d of tile %d is not where expected.",
+                           (int)k, (int)tile);
+            parts[k] = icetSparseImageNull();
+        }
+    }
+}
+
+/* Cuts this rank's image of every contained tile and posts the sends of
+ * the pieces; *own is the piece this rank owns itself. */
+static IceTInt post_pieces(const split_frame *f, IceTCommRequest *requests,
+                           IceTSparseImage *own)
+{
+    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
+    IceTSizeType size = slab_size(f);
+    IceTByte *slab = NULL;
+    IceTSparseImage *parts;
+    IceTSizeType used = 0;
+    IceTInt num_requests = 0;
+    IceTInt tile, k;
+
+    *own = icetSparseImageNull();
+    parts = icetGetStateBuffer(SPLIT_PARTS_BUF,
+              (IceTSizeType)(sizeof(IceTSparseImage)*(size_t)f->num_proc));
+    if (size < 0) {
+        icetRaiseError(ICET_OUT_OF_MEMORY,
+                       "The pieces of this rank's tiles do not fit a"
+                       " buffer.");
+    } else if (size > 0) {
+        slab = icetGetStateBuffer(SPLIT_SEND_BUF, size);
+    }
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        const IceTInt n = f->num_pieces[tile];
+        IceTSparseImage image;
+        IceTSizeType width, height;
+
+        if (!mine[tile] || n < 1) {
+            if (render_empty) icetGetCompressedTileImage(tile);
+            continue;
+        }
+        image = icetGetCompressedTileImage(tile);
+        if (icetSparseImageIsNull(image)) {
+            image = icetStrategyClearedImage(f->viewports[4*tile + 2],
+                                             f->viewports[4*tile + 3]);
+        }
+        if (parts != NULL && slab != NULL && !icetSparseImageIsNull(image)) {
+            cut_pieces(f, tile, image, slab + used, parts);
+        } else if (parts != NULL) {
+            for (k = 0; k < n; k++) parts[k] = icetSparseImageNull();
+        }
+        piece_dims(f, tile, 0, &width, &height);
+        used += ((icetSparseImageBufferSize(width, height) + 7)
+                 & ~(IceTSizeType)7)*n;
+        for (k = 0; k < n; k++) {
+            const IceTInt owner = f->owners[f->first_piece[tile] + k];
+            IceTSparseImage part = parts != NULL ? parts[k]
+                                                 : icetSparseImageNull();
+            if (owner == f->rank) {
+                *own = part;
+            } else if (!icetSparseImageIsNull(part)) {
+                requests[num_requests++] =
+                    icetTileSendImage(part, owner, ICET_SPLIT_PIECE_TAG);
+            } else {
+                requests[num_requests++] =
+                    icetCommIsend(no_image, (IceTSizeType)sizeof(no_image),
+                                  ICET_BYTE, owner, ICET_SPLIT_PIECE_TAG);
+            }
+        }
+    }
+    return num_requests;
+}
+
+/* The composite, in rank order, of every contributor's copy of the piece
+ * this rank owns. */
+static IceTSparseImage composite_piece(const split_frame *f,
+                                       IceTSparseImage own)
+{
+    const IceTInt tile = f->my_tile;
+    IceTSizeType width, height;
+    IceTCompositeChain chain;
+    IceTInt from, received = 0, count = 0;
+
+    piece_dims(f, tile, f->my_piece, &width, &height);
+    for (from = 0; from < f->num_proc; from++) {
+        IceTSparseImage image;
+        if (!f->masks[from*f->num_tiles + tile]) continue;
+        if (from == f->rank) {
+            image = own;
+        } else {
+            image = icetTileRecvImage(received % 2 ? SPLIT_RECV_BUF_B
+                                                   : SPLIT_RECV_BUF_A,
+                                      width, height, from,
+                                      ICET_SPLIT_PIECE_TAG);
+            received++;
+        }
+        if (icetSparseImageIsNull(image)) continue;
+        if (count++ == 0) {
+            icetChainInit(&chain, SPLIT_CHAIN_BUF_A, SPLIT_CHAIN_BUF_B, image);
+        } else {
+            icetChainAddBack(&chain, image);
+        }
+    }
+    if (count == 0) return icetStrategyClearedImage(width, height);
+    return chain.image;
+}
+
+/* The display rank puts the composited pieces of its tile together. */
+static void assemble_tile(const split_frame *f, IceTInt tile,
+                          IceTSparseImage my_piece, IceTImage result,
+                          IceTBoolean correct)
+{
+    const IceTInt n = f->num_pieces[tile];
+    const IceTSizeType pixels = tile_pixels(f, tile);
+    IceTInt k;
+
+    if (n < 1) {
+        icetTileDecompress(icetStrategyClearedImage(f->viewports[4*tile + 2],
+                                                    f->viewports[4*tile + 3]),
+                           0, result, correct);
+        return;
+    }
+    for (k = 0; k < n; k++) {
+        const IceTInt owner = f->owners[f->first_piece[tile] + k];
+        IceTSparseImage piece = my_piece;
+        if (owner != f->rank) {
+            IceTSizeType width, height;
+            piece_dims(f, tile, k, &width, &height);
+            icetTimingCollectBegin();
+            piece = icetTileRecvImage(SPLIT_RECV_BUF_A, width, height, owner,
+                                      ICET_SPLIT_COLLECT_TAG);
+            icetTimingCollectEnd();
+        }
+        if (icetSparseImageIsNull(piece)) continue;
+        icetTileDecompress(piece, icetTilePieceOffset(pixels, n, k), result,
+                           correct);
+    }
+}
+
+IceTImage icetSplitCompose(void)
+{
+    split_frame f;
+    IceTInt tile = -1, num_requests = 0, max_requests = 1;
+    IceTBoolean correct = ICET_FALSE;
+    IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
+    IceTCommRequest *requests;
+    IceTSparseImage own, piece = icetSparseImageNull();
+    IceTImage result = icetImageNull();
+    IceTInt t;
+
+    f.masks = icetStrategyAllTileMasks();
+    if (f.masks == NULL) return result;
+    icetGetIntegerv(ICET_NUM_TILES, &f.num_tiles);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &f.num_proc);
+    icetGetIntegerv(ICET_RANK, &f.rank);
+    icetGetIntegerv(ICET_TILE_DISPLAYED, &tile);
+    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
+    f.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    f.display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    icetTileSetValidPixels(-1, 0, 0);
+    for (t = 0; t < f.num_tiles; t++) {
+        if (tile_pixels(&f, t) < 0) return result;
+    }
+    if (!make_plan(&f)) return result;
+
+    /* At most one send per piece of every tile, plus the collect. */
+    for (t = 0; t < f.num_tiles; t++) max_requests += f.num_pieces[t];
+    requests = icetTileRequests(SPLIT_REQUEST_BUF, max_requests);
+    if (requests == NULL) return result;
+    num_requests = post_pieces(&f, requests, &own);
+
+    if (f.my_tile >= 0) {
+        const IceTInt owned = f.my_tile;
+        const IceTSizeType pixels = tile_pixels(&f, owned);
+        const IceTInt n = f.num_pieces[owned];
+        piece = composite_piece(&f, own);
+        if (!collect) {
+            result = icetGetStateBufferImage(SPLIT_RESULT_BUF,
+                                             f.viewports[4*owned + 2],
+                                             f.viewports[4*owned + 3]);
+            if (!icetImageIsNull(result)) {
+                IceTSizeType offset = icetTilePieceOffset(pixels, n,
+                                                          f.my_piece);
+                icetTileDecompress(piece, offset, result, correct);
+                icetTileSetValidPixels(owned, offset,
+                    icetTilePieceSize(pixels, n, f.my_piece));
+            }
+        } else if (f.display_nodes[owned] != f.rank) {
+            requests[num_requests++] = icetTileSendImage(piece,
+                f.display_nodes[owned], ICET_SPLIT_COLLECT_TAG);
+        }
+    }
+
+    if (tile >= 0 && tile < f.num_tiles
+        && (collect || f.num_pieces[tile] == 0) && icetImageIsNull(result)) {
+        const IceTInt width = f.viewports[4*tile + 2];
+        const IceTInt height = f.viewports[4*tile + 3];
+        result = icetGetStateBufferImage(SPLIT_RESULT_BUF, width, height);
+        if (!icetImageIsNull(result)) {
+            assemble_tile(&f, tile, piece, result, correct);
+            icetTileSetValidPixels(tile, 0, width*height);
+        }
+    }
+    icetCommWaitall(num_requests, requests);
+    return result;
+}

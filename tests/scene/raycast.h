@@ -1,0 +1,109 @@
+/* raycast.h - CPU ray casting of a rank's blocks into a layered image.
+ *
+ * Emission-absorption, no shading: each sample looks up premultiplied
+ * colour and opacity in a transfer function (already corrected for the
+ * step), samples are accumulated front to back (in double) into one
+ * fragment per block crossed.
+ *
+ * One global sample grid per ray: sample k sits at t_k = k*step from the
+ * ray's start (t_0 = 0 for every ray and every rank), at the float
+ * position origin + t_k*dir.  A sample belongs to the block whose half-open
+ * box [lo, hi) contains that position, so every sample inside the volume
+ * is taken by exactly one block, the same one whichever rank renders, and
+ * the ground truth (the whole volume [0, n-1) as one piece) takes exactly
+ * the union.  Merging all ranks' fragments by depth and blending them
+ * therefore equals the ground truth up to rounding.  A ray stops inside a
+ * piece once 1 - alpha < 2^-24 (what remains is below float resolution).
+ *
+ * Fragment depth: the window depth (camera.h) of the piece's FIRST sample
+ * on the ray, which lies within one step behind the geometric entry
+ * point.  Samples of different pieces are disjoint, so the fragments of
+ * one ray have strictly increasing depths, whichever ranks they come from.
+ *
+ * Layered image (IceT's layered buffers): num_layers = the largest number
+ * of the rank's non-empty pieces that any ray crosses (taking at least one
+ * sample); colour RGBA float premultiplied at element p*num_layers + l,
+ * depth float at p*num_layers + l, pixels p = y*width + x bottom-up.
+ * Active fragments first, front to back; empty slots have colour and alpha
+ * exactly 0 and depth 1.  A fragment whose alpha is 0 is not emitted.
+ * A rank with nothing to show gets num_layers = 0 and NULL buffers.
+ *
+ * Cost: pieces empty under the transfer function are dropped before
+ * rendering; every piece has a screen rectangle and rows/pixels outside all
+ * rectangles are not traced; rows are spread over pthreads.
+ */
+#ifndef SCENE_RAYCAST_H
+#define SCENE_RAYCAST_H
+
+#include "camera.h"
+#include "decomposition.h"
+#include "volume.h"
+
+#define SCENE_TF_SIZE 256
+
+typedef struct scene_tf {
+    float step;                        /* sample spacing it is corrected for */
+    float rgba[SCENE_TF_SIZE][4];      /* per sample: premultiplied RGB, alpha */
+} scene_tf;
+
+/* Cool-warm colours over density, opacity a hat that is exactly 0 below
+ * 0.04 and above 0.96 (both pure fluids invisible); `opacity` is the
+ * peak opacity per unit length (voxel), e.g. 0.3.  Returns -1 if step or
+ * opacity are out of (0, 16] / (0, 1]. */
+int scene_tf_default(scene_tf *tf, float step, float opacity);
+/* 1 if every density in [lo, hi] gives alpha 0. */
+int scene_tf_range_empty(const scene_tf *tf, float lo, float hi);
+
+/* A convex piece of a rank's domain: owns [lo, hi) per axis, brick holds
+ * nodes lo..hi. */
+typedef struct scene_piece {
+    int block;                         /* block id, -1 for the whole volume */
+    int lo[3], hi[3];
+    scene_brick brick;
+} scene_piece;
+
+typedef struct scene_domain {
+    int num_pieces;
+    scene_piece *pieces;
+} scene_domain;
+
+/* Generates the bricks of rank's blocks (only those).  0, or -1. */
+int scene_domain_for_rank(const scene_volume_params *p, const scene_decomp *d,
+                          int rank, scene_domain *out);
+/* The whole volume as one piece (the ground truth's domain). */
+int scene_domain_whole(const scene_volume_params *p, scene_domain *out);
+void scene_domain_free(scene_domain *dom);
+
+typedef struct scene_layered {
+    int width, height, num_layers;
+    float *color;                      /* width*height*num_layers*4 */
+    float *depth;                      /* width*height*num_layers */
+} scene_layered;
+
+typedef struct scene_render_stats {
+    double seconds;                    /* wall time of the render */
+    long long samples;                 /* samples taken */
+    long long fragments;               /* fragments emitted */
+    int pieces_drawn, pieces_empty;
+} scene_render_stats;
+
+/* Renders the domain's pieces as a layered image.  threads <= 0: one per
+ * online CPU.  stats may be NULL.  Returns 0, or -1 on bad arguments or no
+ * memory (then *out is zeroed). */
+int scene_render_layered(const scene_domain *dom, const scene_camera *cam,
+                         const scene_tf *tf, int threads, scene_layered *out,
+                         scene_render_stats *stats);
+void scene_layered_free(scene_layered *img);
+
+/* Blends each pixel's fragments front to back into one premultiplied RGBA
+ * float image (what an application hands to classic compositing); depth
+ * (may be NULL) gets the front fragment's depth, 1 where empty. */
+void scene_layered_flatten(const scene_layered *img, float *rgba, float *depth);
+
+/* Ground truth: the whole-volume domain rendered and flattened into rgba
+ * (width*height*4, premultiplied, no background). */
+int scene_render_flat(const scene_domain *dom, const scene_camera *cam,
+                      const scene_tf *tf, int threads, float *rgba,
+                      float *depth, scene_render_stats *stats);
+
+#endif
