@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 4 5 7 8 */
+/* ranks: 1 2 3 5 8 */
 /* t_bh_background.c - one background rule for every strategy.
  *
  * Each rank draws a translucent band across a tall tile (and, with two

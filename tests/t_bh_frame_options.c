@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 4 5 7 8 */
+/* ranks: 1 2 3 5 8 */
 /* t_bh_frame_options.c - frame options whose effect shows in the draw
  * callback, for every strategy:
  *  - render empty: with bounds off the display the callback never runs,

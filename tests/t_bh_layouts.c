@@ -257,6 +257,9 @@ int t_bh_layouts(void)
 {
     int count = th_size() > 4 ? 14 : 24;
     int i;
+    /* A longer soak by hand: ICET_TEST_LAYOUTS=500. */
+    const char *more = getenv("ICET_TEST_LAYOUTS");
+    if (more != NULL && atoi(more) > 0) count = atoi(more);
     for (i = 0; i < count; i++) {
         th_config("random layout %d", i);
         run_layout(1000ull + (unsigned long long)i*7919ull

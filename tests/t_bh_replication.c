@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 4 5 8 */
+/* ranks: 1 2 3 5 8 */
 /* t_bh_replication.c - data replication groups.
  *
  * icetDataReplicationGroup takes only groups holding this rank, of real

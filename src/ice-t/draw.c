@@ -194,29 +194,29 @@ icetBoundingBoxf(IceTFloat x_min, IceTFloat x_max,
 /* ---- Data replication ---------------------------------------------------- */
 
 void
-icetDataReplicationGroup(IceTInt size, const IceTInt *processes)
+icetDataReplicationGroup(IceTInt count, const IceTInt *ranks)
 {
-    IceTInt num_proc = 0, rank = 0;
+    IceTInt process_count = 0, rank = 0;
     IceTBoolean found = ICET_FALSE;
     IceTInt i;
 
-    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &process_count);
     icetGetIntegerv(ICET_RANK, &rank);
-    if (size < 1 || size > num_proc || processes == NULL) {
+    if (count < 1 || count > process_count || ranks == NULL) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "Data replication group of %d ranks (%p) on %d"
-                       " processes.", (int)size, (const void *)processes,
-                       (int)num_proc);
+                       " processes.", (int)count, (const void *)ranks,
+                       (int)process_count);
         return;
     }
-    for (i = 0; i < size; i++) {
-        if (processes[i] < 0 || processes[i] >= num_proc) {
+    for (i = 0; i < count; i++) {
+        if (ranks[i] < 0 || ranks[i] >= process_count) {
             icetRaiseError(ICET_INVALID_VALUE,
                            "Data replication group entry %d is rank %d of"
-                           " %d.", (int)i, (int)processes[i], (int)num_proc);
+                           " %d.", (int)i, (int)ranks[i], (int)process_count);
             return;
         }
-        if (processes[i] == rank) found = ICET_TRUE;
+        if (ranks[i] == rank) found = ICET_TRUE;
     }
     if (!found) {
         icetRaiseError(ICET_INVALID_VALUE,
@@ -224,29 +224,29 @@ icetDataReplicationGroup(IceTInt size, const IceTInt *processes)
                        (int)rank);
         return;
     }
-    icetStateSetIntegerv(ICET_DATA_REPLICATION_GROUP, size, processes);
-    icetStateSetInteger(ICET_DATA_REPLICATION_GROUP_SIZE, size);
+    icetStateSetIntegerv(ICET_DATA_REPLICATION_GROUP, count, ranks);
+    icetStateSetInteger(ICET_DATA_REPLICATION_GROUP_SIZE, count);
 }
 
 void
 icetDataReplicationGroupColor(IceTInt color)
 {
-    IceTInt num_proc = 0;
+    IceTInt process_count = 0;
     IceTInt *colors, *group;
     IceTInt size = 0;
     IceTInt i;
 
-    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
-    if (num_proc < 1) return;
+    icetGetIntegerv(ICET_NUM_PROCESSES, &process_count);
+    if (process_count < 1) return;
     colors = icetGetStateBuffer(ICET_STRATEGY_BUFFER_0,
-                        (IceTSizeType)(sizeof(IceTInt)*(size_t)num_proc));
+                        (IceTSizeType)(sizeof(IceTInt)*(size_t)process_count));
     group = icetGetStateBuffer(ICET_STRATEGY_BUFFER_1,
-                        (IceTSizeType)(sizeof(IceTInt)*(size_t)num_proc));
+                        (IceTSizeType)(sizeof(IceTInt)*(size_t)process_count));
     if (colors == NULL || group == NULL) return;
     /* Collective: every rank learns every colour and keeps the ranks of
      * its own, in rank order. */
     icetCommAllgather(&color, 1, ICET_INT, colors);
-    for (i = 0; i < num_proc; i++) {
+    for (i = 0; i < process_count; i++) {
         if (colors[i] == color) group[size++] = i;
     }
     icetDataReplicationGroup(size, group);

@@ -160,13 +160,15 @@ static void gather_contained_masks(void)
     if (all == NULL || counts == NULL) return;
     mine = icetUnsafeStateGetBoolean(ICET_CONTAINED_TILES_MASK);
     icetCommAllgather(mine, num_tiles, ICET_BOOLEAN, all);
-    for (tile = 0; tile < num_tiles; tile++) {
-        IceTInt count = 0;
-        for (rank = 0; rank < num_proc; rank++) {
-            if (all[rank*num_tiles + tile]) count++;
+    memset(counts, 0, sizeof(IceTInt)*(size_t)num_tiles);
+    for (rank = 0; rank < num_proc; rank++) {
+        const IceTBoolean *row = all + (IceTInt64)rank*num_tiles;
+        for (tile = 0; tile < num_tiles; ++tile) {
+            if (row[tile]) {
+                counts[tile]++;
+                total++;
+            }
         }
-        counts[tile] = count;
-        total += count;
     }
     icetStateSetInteger(ICET_TOTAL_IMAGE_COUNT, total);
 }

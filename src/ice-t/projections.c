@@ -45,21 +45,21 @@ void icetGetViewportProject(IceTInt x, IceTInt y,
 void icetFrameRenderSize(IceTInt *width, IceTInt *height)
 {
     IceTInt render_width = 0, render_height = 0;
-    IceTInt max_width = 0, max_height = 0;
+    IceTInt widest = 0, tallest = 0;
     icetGetIntegerv(ICET_PHYSICAL_RENDER_WIDTH, &render_width);
     icetGetIntegerv(ICET_PHYSICAL_RENDER_HEIGHT, &render_height);
-    icetGetIntegerv(ICET_TILE_MAX_WIDTH, &max_width);
-    icetGetIntegerv(ICET_TILE_MAX_HEIGHT, &max_height);
+    icetGetIntegerv(ICET_TILE_MAX_WIDTH, &widest);
+    icetGetIntegerv(ICET_TILE_MAX_HEIGHT, &tallest);
     /* A render size below the largest tile (which only warned) could not
      * hold the tile: render at least at tile size. */
-    *width = render_width < max_width ? max_width : render_width;
-    *height = render_height < max_height ? max_height : render_height;
+    *width = render_width < widest ? widest : render_width;
+    *height = render_height < tallest ? tallest : render_height;
 }
 
 void
 icetProjectTile(IceTInt tile, IceTDouble *mat_out)
 {
-    IceTInt num_tiles = 0;
+    IceTInt tile_count = 0;
     IceTInt render_width, render_height;
     const IceTInt *tile_viewport;
 
@@ -68,14 +68,15 @@ icetProjectTile(IceTInt tile, IceTDouble *mat_out)
         return;
     }
     icetMatrixIdentity(mat_out);
-    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
-    if (tile < 0 || tile >= num_tiles) {
+    icetGetIntegerv(ICET_NUM_TILES, &tile_count);
+    if (tile < 0 || tile >= tile_count) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "Tile %d does not exist (%d tiles).",
-                       (int)tile, (int)num_tiles);
+                       (int)tile, (int)tile_count);
         return;
     }
-    tile_viewport = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS) + 4*tile;
+    tile_viewport = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS)
+                    + 4*(size_t)tile;
     icetFrameRenderSize(&render_width, &render_height);
     /* The tile in the lower left of a render-size window. */
     icetGetViewportProject(tile_viewport[0], tile_viewport[1],
@@ -203,7 +204,7 @@ static int find_contained_tiles(const IceTInt *contained,
                                 IceTDouble near_depth, IceTDouble far_depth)
 {
     IceTInt num_tiles = get_int(ICET_NUM_TILES);
-    IceTInt num_contained = 0;
+    IceTInt hits = 0;
     const IceTInt *tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     IceTInt *list;
     IceTBoolean *mask;
@@ -223,10 +224,10 @@ static int find_contained_tiles(const IceTInt *contained,
             && (IceTInt64)contained[1] < (IceTInt64)t[1] + t[3]
             && (IceTInt64)t[1] < (IceTInt64)contained[1] + contained[3];
         mask[i] = hit;
-        if (hit) list[num_contained++] = i;
+        if (hit) list[hits++] = i;
     }
-    icetStateSetInteger(ICET_NUM_CONTAINED_TILES, num_contained);
-    icetStateSetIntegerv(ICET_CONTAINED_TILES_LIST, num_contained, list);
+    icetStateSetInteger(ICET_NUM_CONTAINED_TILES, hits);
+    icetStateSetIntegerv(ICET_CONTAINED_TILES_LIST, hits, list);
     icetStateSetBooleanv(ICET_CONTAINED_TILES_MASK, num_tiles, mask);
     return 1;
 }

@@ -30,20 +30,27 @@ typedef struct {
     IceTBoolean contained; /* the bounds touch the tile */
 } tile_info;
 
+/* No render of this frame may be reused. */
+static void forget_render(void)
+{
+    const IceTInt *nothing = NULL;
+    icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, nothing);
+}
+
 static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
                                  const char *who)
 {
-    IceTInt num_tiles = 0;
+    IceTInt tile_count = 0;
     IceTBoolean drawing = ICET_FALSE, pre_rendered = ICET_FALSE;
-    const IceTInt *viewports;
+    const IceTInt *all_viewports;
     const IceTBoolean *mask;
     const IceTInt *contained;
     int i;
 
-    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
-    if (tile < 0 || tile >= num_tiles) {
+    icetGetIntegerv(ICET_NUM_TILES, &tile_count);
+    if (tile < 0 || tile >= tile_count) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: tile %d does not exist"
-                       " (%d tiles).", who, (int)tile, (int)num_tiles);
+                       " (%d tiles).", who, (int)tile, (int)tile_count);
         return ICET_FALSE;
     }
     /* The contained tiles come from a frame.  After one, the callback
@@ -59,17 +66,17 @@ static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
     if (!drawing) icetGetBooleanv(ICET_PRE_RENDERED, &pre_rendered);
     if ((!drawing && (pre_rendered
                       || icetStateGetType(ICET_PRE_RENDERED) != ICET_BOOLEAN))
-        || icetStateGetNumEntries(ICET_CONTAINED_TILES_MASK) != num_tiles
+        || icetStateGetNumEntries(ICET_CONTAINED_TILES_MASK) != tile_count
         || icetStateGetType(ICET_CONTAINED_VIEWPORT) != ICET_INT
         || icetStateGetNumEntries(ICET_CONTAINED_VIEWPORT) != 4) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s called outside of a frame.", who);
         return ICET_FALSE;
     }
-    viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    all_viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     mask = icetUnsafeStateGetBoolean(ICET_CONTAINED_TILES_MASK);
     contained = icetUnsafeStateGetInteger(ICET_CONTAINED_VIEWPORT);
-    for (i = 0; i < 4; i++) info->viewport[i] = viewports[4*tile + i];
+    for (i = 0; i < 4; i++) info->viewport[i] = all_viewports[4*tile + i];
     if (drawing) {
         info->contained = mask[tile] ? ICET_TRUE : ICET_FALSE;
     } else {
@@ -78,7 +85,7 @@ static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
         IceTInt overlap[4];
         icetIntersectViewports(contained, info->viewport, overlap);
         info->contained = overlap[2] > 0 && overlap[3] > 0;
-        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
+        forget_render();
     }
     if (info->contained) {
         icetIntersectViewports(contained, info->viewport, info->region);
