@@ -405,11 +405,11 @@ void bh_use_mode(IceTEnum mode)
 {
     icetCompositeMode(mode);
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
-        icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
-        icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+        TH_COLOR(RGBA_FLOAT);
+        TH_DEPTH(NONE);
     } else {
-        icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_UBYTE);
-        icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+        TH_COLOR(RGBA_UBYTE);
+        TH_DEPTH(FLOAT);
     }
 }
 
@@ -420,14 +420,14 @@ static int check_slices(const bh_scene *s, const bh_expect *e,
 {
     IceTInt mine[3] = { -1, 0, 0 };
     IceTInt *all = malloc(sizeof(IceTInt)*3*(size_t)s->nranks);
-    IceTInt num_tiles = 0;
+    IceTInt tile_count = 0;
     int ok = 1, j, k;
 
-    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
+    icetGetIntegerv(ICET_NUM_TILES, &tile_count);
     icetGetIntegerv(ICET_VALID_PIXELS_TILE, &mine[0]);
     icetGetIntegerv(ICET_VALID_PIXELS_OFFSET, &mine[1]);
     icetGetIntegerv(ICET_VALID_PIXELS_NUM, &mine[2]);
-    if (mine[0] >= 0 && mine[0] < num_tiles && mine[2] > 0) {
+    if (mine[0] >= 0 && mine[0] < tile_count && mine[2] > 0) {
         const IceTInt *v = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS)
                            + 4*mine[0];
         int viewport[4];
@@ -475,10 +475,10 @@ int bh_frame(bh_scene *s, const bh_expect *e, const char *what)
     {
         /* SEQUENTIAL collects several tiles anyway, with a warning. */
         IceTEnum strategy = 0;
-        IceTInt num_tiles = 0;
+        IceTInt tile_count = 0;
         icetGetEnumv(ICET_STRATEGY, &strategy);
-        icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
-        if (strategy == ICET_STRATEGY_SEQUENTIAL && num_tiles > 1
+        icetGetIntegerv(ICET_NUM_TILES, &tile_count);
+        if (strategy == ICET_STRATEGY_SEQUENTIAL && tile_count > 1
             && !icetIsEnabled(ICET_COLLECT_IMAGES)) {
             IceTEnum error = icetGetError();
             ok = TH_CHECK(error == ICET_NO_ERROR

@@ -94,4 +94,10 @@ double th_rng_unit(th_rng *rng);
 /* Uniform integer in [lo, hi]. */
 int th_rng_range(th_rng *rng, int lo, int hi);
 
+/* Shorthands for the settings tests change most:
+ * TH_COLOR(RGBA_UBYTE), TH_DEPTH(NONE), TH_MODE(BLEND). */
+#define TH_COLOR(f) icetSetColorFormat(ICET_IMAGE_COLOR_##f)
+#define TH_DEPTH(f) icetSetDepthFormat(ICET_IMAGE_DEPTH_##f)
+#define TH_MODE(m)  icetCompositeMode(ICET_COMPOSITE_MODE_##m)
+
 #endif /* ICET_TEST_HARNESS_H */

@@ -130,7 +130,7 @@ static void check_odd_groups(void)
             icetAddTile(13*t, 0, 13, 11, (t*(ranks/ntiles) + 1) % ranks);
         }
         bh_use_mode(ICET_COMPOSITE_MODE_BLEND);
-        icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_UBYTE);
+        TH_COLOR(RGBA_UBYTE);
         bh_pixel_projection(&scene);
         for (r = 0; r < ranks; r++) {
             /* Every rank reaches into every tile. */

@@ -201,7 +201,7 @@ static int expected_image(const frame_case *c, const int *order,
 static void run_case(const frame_case *c)
 {
     const int rank = th_rank(), n = th_size();
-    IceTEnum depth_format = c->mode == MODE_BLEND ? ICET_IMAGE_DEPTH_NONE
+    IceTEnum dformat = c->mode == MODE_BLEND ? ICET_IMAGE_DEPTH_NONE
                                                   : ICET_IMAGE_DEPTH_FLOAT;
     size_t cbytes = ref_color_bytes(c->color_format);
     rank_input mine;
@@ -232,7 +232,7 @@ static void run_case(const frame_case *c)
     icetCompositeMode(c->mode == MODE_BLEND ? ICET_COMPOSITE_MODE_BLEND
                                             : ICET_COMPOSITE_MODE_Z_BUFFER);
     icetSetColorFormat(c->color_format);
-    icetSetDepthFormat(depth_format);
+    icetSetDepthFormat(dformat);
     if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
     else icetDisable(ICET_CORRECT_COLORED_BACKGROUND);
     if (c->collect) icetEnable(ICET_COLLECT_IMAGES);
@@ -266,10 +266,10 @@ static void run_case(const frame_case *c)
     ref_image_init(&tile_expected, tile_w, c->height);
     make_buffer(c, &mine, &buf);
     color = malloc(cbytes*(size_t)(c->width*c->height));
-    if (depth_format == ICET_IMAGE_DEPTH_FLOAT) {
+    if (dformat == ICET_IMAGE_DEPTH_FLOAT) {
         depth = malloc(sizeof(float)*(size_t)(c->width*c->height));
     }
-    ref_image_export(&buf, c->color_format, depth_format, color, depth);
+    ref_image_export(&buf, c->color_format, dformat, color, depth);
 
     image = icetCompositeImage(color, depth,
                                c->use_viewports ? mine.viewport : NULL,

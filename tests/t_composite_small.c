@@ -309,7 +309,7 @@ static void errors(void)
     icetCompressedCompressedComposite(s_ub, s_ub, s_ub);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     /* A Z_BUFFER sparse image (with depth) cannot be blended. */
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND); /* colour-only records */
+    TH_MODE(BLEND); /* colour-only records */
     icetCompressedCompressedComposite(s_ub, s_ub, s_out);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
 

@@ -104,7 +104,7 @@ static void check_tiles(void)
     TH_CHECK_INT(icetAddTile(0, 0, 4, 4, 0), 0);   /* rank 0 free again */
     icetResetTiles();
     TH_CHECK_NO_ICET_ERROR();
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -138,7 +138,7 @@ static void check_projections(void)
     icetDiagnostics(ICET_DIAG_OFF);
     icetProjectTile(1, m);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     icetResetTiles();
     th_config_end();
 }
@@ -229,7 +229,7 @@ static void check_strategies(void)
     icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &e);
     TH_CHECK_INT(e, ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING);
     icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -285,7 +285,7 @@ static void check_composite_order(void)
         icetCompositeOrder(NULL);
         TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
         check_order_unchanged(order, n);
-        icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+        icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     }
     free(order);
     free(bad);
@@ -354,7 +354,7 @@ static void check_bounds(void)
     icetBoundingVertices(3, ICET_FLOAT, 0, 1, NULL);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 2);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
 
     icetBoundingVertices(3, ICET_DOUBLE, 0, 0, NULL);
     TH_CHECK_NO_ICET_ERROR();
@@ -400,23 +400,23 @@ static void check_composite_errors(void)
     image = icetCompositeImage(color, depth, negative, NULL, NULL, bg);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     TH_CHECK(icetImageIsNull(image), "negative viewport");
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+    TH_DEPTH(NONE);
     image = icetCompositeImage(color, NULL, NULL, NULL, NULL, bg);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);   /* Z_BUFFER w/o depth */
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     image = icetDrawFrame(NULL, NULL, bg);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);   /* no callback */
     TH_CHECK(icetImageIsNull(image), "no callback, no image");
     TH_CHECK_INT(get_int(ICET_FRAME_COUNT), 0);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
 
     /* A frame that works: colour NONE needs no colour buffer. */
-    icetSetColorFormat(ICET_IMAGE_COLOR_NONE);
+    TH_COLOR(NONE);
     image = icetCompositeImage(NULL, depth, NULL, NULL, NULL, bg);
     TH_CHECK_NO_ICET_ERROR();
     TH_CHECK_INT(get_int(ICET_FRAME_COUNT), 1);
     TH_CHECK_INT(icetStateGetNumEntries(ICET_RENDERED_VIEWPORT), 0);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_UBYTE);
+    TH_COLOR(RGBA_UBYTE);
     image = icetCompositeImage(color, depth, NULL, NULL, NULL, bg);
     TH_CHECK_NO_ICET_ERROR();
     TH_CHECK_INT(get_int(ICET_FRAME_COUNT), 2);
@@ -462,8 +462,8 @@ static void check_composite_errors(void)
 
     /* BLEND: composite over transparent black; correction only when
      * enabled. */
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+    TH_MODE(BLEND);
+    TH_DEPTH(NONE);
     image = icetCompositeImage(color, NULL, NULL, NULL, NULL, bg);
     TH_CHECK_NO_ICET_ERROR();
     icetGetFloatv(ICET_BACKGROUND_COLOR, f);
@@ -482,15 +482,15 @@ static void check_composite_errors(void)
     }
     (void)image;
     icetDisable(ICET_CORRECT_COLORED_BACKGROUND);
-    icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_MODE(Z_BUFFER);
+    TH_DEPTH(FLOAT);
 
     /* Tile images exist only while a frame is drawn. */
     icetDiagnostics(ICET_DIAG_OFF);
     TH_CHECK(icetSparseImageIsNull(icetGetCompressedTileImage(0)),
              "no tile image outside a frame");
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
 
     /* Bounds cannot be projected without matrices: cleared, warned. */
     icetBoundingBoxd(0, 1, 0, 1, 0, 1);
@@ -511,7 +511,7 @@ static void check_composite_errors(void)
         icetGetDoublev(ICET_MODELVIEW_MATRIX, got);
         TH_CHECK(got[0] == 2.0, "modelview kept");
     }
-    icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+    icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
 
@@ -572,7 +572,7 @@ static void draw(const IceTDouble *projection, const IceTDouble *modelview,
         cb.recursion_error &= icetSparseImageIsNull(
                                   icetGetCompressedTileImage(0))
                               && icetGetError() == ICET_INVALID_OPERATION;
-        icetDiagnostics(ICET_DIAG_ALL_NODES | ICET_DIAG_WARNINGS);
+        icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     }
 }
 
@@ -663,8 +663,8 @@ static void check_draw_frame(void)
      * requested background. */
     {
         const IceTFloat grey[4] = { 0.5f, 0.5f, 0.5f, 1.0f };
-        icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
-        icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+        TH_MODE(BLEND);
+        TH_DEPTH(NONE);
         memset(&cb, 0, sizeof(cb));
         cb.background[0] = -1.0f;
         icetDrawCallback(draw_blend);
@@ -675,8 +675,8 @@ static void check_draw_frame(void)
                  "callback background (%g %g %g %g)", cb.background[0],
                  cb.background[1], cb.background[2], cb.background[3]);
         icetDrawCallback(draw);
-        icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER);
-        icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+        TH_MODE(Z_BUFFER);
+        TH_DEPTH(FLOAT);
     }
 
     /* Ortho bounds: rank r covers columns [2r+1, 2r+3) (object x maps to

@@ -166,7 +166,7 @@ static void depth_and_errors(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
 
     /* Images without colour / depth. */
-    icetSetColorFormat(ICET_IMAGE_COLOR_NONE); /* depth only */
+    TH_COLOR(NONE); /* depth only */
     icetSetDepthFormat(DEPTH_F);
     image = icetImageAssignBuffer(storage, NPIX, 1);
     icetImageCopyColorub(image, ub, UB);

@@ -410,7 +410,7 @@ static void check_coverage(const mt_case *c, int tile, int offset, int num)
 static void run_case(mt_case *c)
 {
     const int rank = th_rank(), n = th_size();
-    IceTEnum depth_format = c->mode == ICET_COMPOSITE_MODE_BLEND
+    IceTEnum dformat = c->mode == ICET_COMPOSITE_MODE_BLEND
                             ? ICET_IMAGE_DEPTH_NONE : ICET_IMAGE_DEPTH_FLOAT;
     int *order = malloc(sizeof(int)*(size_t)n);
     ref_image valid, buffer, expected;
@@ -432,7 +432,7 @@ static void run_case(mt_case *c)
     icetStrategy(c->strategy);
     icetCompositeMode(c->mode);
     icetSetColorFormat(c->color_format);
-    icetSetDepthFormat(depth_format);
+    icetSetDepthFormat(dformat);
     icetCompositeOrder(order);
     /* SPLIT must ignore the order: enable it there too. */
     if (c->ordered || c->strategy == ICET_STRATEGY_SPLIT) {
@@ -466,15 +466,15 @@ static void run_case(mt_case *c)
     ref_image_free(&valid);
     make_input(c, rank, &g, &valid, &buffer);
     color = malloc(ref_color_bytes(c->color_format)*(size_t)(c->gw*c->gh));
-    if (depth_format != ICET_IMAGE_DEPTH_NONE) {
+    if (dformat != ICET_IMAGE_DEPTH_NONE) {
         depth = malloc(sizeof(float)*(size_t)(c->gw*c->gh));
     }
-    ref_image_export(&buffer, c->color_format, depth_format, color, depth);
+    ref_image_export(&buffer, c->color_format, dformat, color, depth);
     set_bounds(c, &g, projection);
 
     if (c->draw) {
         /* The callback renders the valid pixels only. */
-        ref_image_export(&valid, c->color_format, depth_format, color, depth);
+        ref_image_export(&valid, c->color_format, dformat, color, depth);
         draw_case = c;
         draw_color = color;
         draw_depth = depth;

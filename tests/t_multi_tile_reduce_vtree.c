@@ -372,7 +372,7 @@ static void check_image(const mt_case *c, const layout *l,
 {
     const int *t = l->tiles[tile];
     const int pixels = t[2]*t[3];
-    IceTEnum depth_format = icetImageGetDepthFormat(image);
+    IceTEnum dformat = icetImageGetDepthFormat(image);
     ref_image want, got;
     int p, steps;
 
@@ -383,7 +383,7 @@ static void check_image(const mt_case *c, const layout *l,
         return;
     }
     TH_CHECK_INT(icetImageGetColorFormat(image), c->color_format);
-    TH_CHECK_INT(depth_format, c->one_buffer || c->mode == MODE_BLEND
+    TH_CHECK_INT(dformat, c->one_buffer || c->mode == MODE_BLEND
                                ? ICET_IMAGE_DEPTH_NONE
                                : ICET_IMAGE_DEPTH_FLOAT);
     if (!ref_image_init(&want, t[2], t[3])
@@ -393,10 +393,10 @@ static void check_image(const mt_case *c, const layout *l,
     }
     expected_tile(c, l, global, tile, &want);
     ref_image_import(&got, c->color_format,
-                     depth_format == ICET_IMAGE_DEPTH_FLOAT
+                     dformat == ICET_IMAGE_DEPTH_FLOAT
                      ? ICET_IMAGE_DEPTH_FLOAT : ICET_IMAGE_DEPTH_NONE,
                      icetImageGetColorConstVoid(image, NULL),
-                     depth_format == ICET_IMAGE_DEPTH_FLOAT
+                     dformat == ICET_IMAGE_DEPTH_FLOAT
                      ? icetImageGetDepthConstVoid(image, NULL) : NULL);
     for (p = 0; p < pixels; p++) {
         int x = p % t[2], y = p / t[2];
@@ -413,7 +413,7 @@ static void check_image(const mt_case *c, const layout *l,
                 " seed %llu", shape_names[c->shape], tile, t[2], t[3], t[0],
                 t[1], c->seed);
     }
-    if (depth_format == ICET_IMAGE_DEPTH_FLOAT) {
+    if (dformat == ICET_IMAGE_DEPTH_FLOAT) {
         RC_CHECK_DEPTHS(&got, &want);
     }
     ref_image_free(&want);
@@ -549,7 +549,7 @@ static void run_case(const mt_case *c)
 {
     const int rank = th_rank(), n = th_size();
     const size_t cbytes = ref_color_bytes(c->color_format);
-    IceTEnum depth_format = c->mode == MODE_BLEND ? ICET_IMAGE_DEPTH_NONE
+    IceTEnum dformat = c->mode == MODE_BLEND ? ICET_IMAGE_DEPTH_NONE
                                                   : ICET_IMAGE_DEPTH_FLOAT;
     layout l;
     rank_input mine;
@@ -583,12 +583,12 @@ static void run_case(const mt_case *c)
     TH_CHECK_NO_ICET_ERROR();
 
     color = malloc(cbytes*(size_t)num_pixels);
-    if (depth_format == ICET_IMAGE_DEPTH_FLOAT) {
+    if (dformat == ICET_IMAGE_DEPTH_FLOAT) {
         depth = malloc(sizeof(float)*(size_t)num_pixels);
     }
     ambiguous = malloc((size_t)num_pixels);
     ref_image_init(&global, l.global[2], l.global[3]);
-    ref_image_export(&mine.buffer, c->color_format, depth_format, color,
+    ref_image_export(&mine.buffer, c->color_format, dformat, color,
                      depth);
     icetBoundingBoxd(mine.box[0], mine.box[1], mine.box[2], mine.box[3],
                      mine.box[4], mine.box[5]);

@@ -14,16 +14,20 @@
 
 void icetResetTiles(void)
 {
+    /* No tiles: empty lists, an empty global viewport, no render size. */
     static const IceTInt no_viewport[4] = { 0, 0, 0, 0 };
-    icetStateSetInteger(ICET_NUM_TILES, 0);
-    icetStateSetIntegerv(ICET_TILE_VIEWPORTS, 0, NULL);
-    icetStateSetIntegerv(ICET_DISPLAY_NODES, 0, NULL);
-    icetStateSetInteger(ICET_TILE_DISPLAYED, -1);
+    static const struct { IceTEnum pname; IceTInt value; } cleared[] = {
+        { ICET_NUM_TILES, 0 },        { ICET_TILE_DISPLAYED, -1 },
+        { ICET_TILE_MAX_WIDTH, 0 },   { ICET_TILE_MAX_HEIGHT, 0 },
+        { ICET_PHYSICAL_RENDER_WIDTH, 0 }, { ICET_PHYSICAL_RENDER_HEIGHT, 0 },
+    };
+    size_t i;
+    for (i = 0; i < sizeof(cleared)/sizeof(cleared[0]); i++) {
+        icetStateSetInteger(cleared[i].pname, cleared[i].value);
+    }
+    icetStateSetIntegerv(ICET_TILE_VIEWPORTS, 0, NULL);   /* 4 per tile */
+    icetStateSetIntegerv(ICET_DISPLAY_NODES, 0, NULL);    /* 1 per tile */
     icetStateSetIntegerv(ICET_GLOBAL_VIEWPORT, 4, no_viewport);
-    icetStateSetInteger(ICET_TILE_MAX_WIDTH, 0);
-    icetStateSetInteger(ICET_TILE_MAX_HEIGHT, 0);
-    icetStateSetInteger(ICET_PHYSICAL_RENDER_WIDTH, 0);
-    icetStateSetInteger(ICET_PHYSICAL_RENDER_HEIGHT, 0);
 }
 
 static IceTInt get_int(IceTEnum pname)
@@ -120,7 +124,7 @@ int icetAddTile(IceTInt x, IceTInt y,
     icetStateSetInteger(ICET_NUM_TILES, num_tiles + 1);
     icetStateSetIntegerv(ICET_GLOBAL_VIEWPORT, 4, global);
     if (display_rank == rank) {
-        icetStateSetInteger(ICET_TILE_DISPLAYED, num_tiles);
+        icetStateSetInteger(ICET_TILE_DISPLAYED, num_tiles); /* new index */
     }
     if (width > get_int(ICET_TILE_MAX_WIDTH)) {
         icetStateSetInteger(ICET_TILE_MAX_WIDTH, width);
@@ -161,6 +165,7 @@ icetPhysicalRenderSize(IceTInt width, IceTInt height)
                          " largest tile (%dx%d).", (int)width, (int)height,
                          (int)max_width, (int)max_height);
     }
-    icetStateSetInteger(ICET_PHYSICAL_RENDER_WIDTH, width);
-    icetStateSetInteger(ICET_PHYSICAL_RENDER_HEIGHT, height);
+    /* Stored even when too small: the warning is the caller's notice. */
+    icetStateSetInteger(ICET_PHYSICAL_RENDER_WIDTH, (IceTInt)width);
+    icetStateSetInteger(ICET_PHYSICAL_RENDER_HEIGHT, (IceTInt)height);
 }

@@ -35,6 +35,7 @@
 #include <IceTDevTiming.h>
 
 #include "common.h"
+#include "tile_exchange.h"
 #include "tile_masks.h"
 
 #include <stddef.h>
@@ -370,14 +371,6 @@ static IceTSparseImage distribute(const reduce_plan *p,
 
 /* ---- Results ------------------------------------------------------------- */
 
-static void set_valid_pixels(IceTInt tile, IceTSizeType offset,
-                             IceTSizeType num)
-{
-    icetStateSetInteger(ICET_VALID_PIXELS_TILE, tile);
-    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, offset);
-    icetStateSetInteger(ICET_VALID_PIXELS_NUM, num);
-}
-
 /* The displayed tile when nobody draws into it. */
 static IceTImage background_tile(IceTInt tile, IceTBoolean correct)
 {
@@ -388,7 +381,7 @@ static IceTImage background_tile(IceTInt tile, IceTBoolean correct)
     if (icetImageIsNull(image)) return image;
     icetClearImage(image);
     if (correct) icetImageCorrectBackground(image);
-    set_valid_pixels(tile, 0, icetImageGetNumPixels(image));
+    icetTileSetValidPixels(tile, 0, icetImageGetNumPixels(image));
     return image;
 }
 
@@ -426,7 +419,7 @@ static IceTImage compose_group(const reduce_plan *p, IceTInt tile,
                 icetImageCorrectBackground(image);
                 icetTimingBlendEnd();
             }
-            set_valid_pixels(tile, 0, width*height);
+            icetTileSetValidPixels(tile, 0, width*height);
         }
         return image;
     }
@@ -438,7 +431,7 @@ static IceTImage compose_group(const reduce_plan *p, IceTInt tile,
         } else {
             icetDecompressSubImage(piece, offset, image);
         }
-        set_valid_pixels(tile, offset, num_pixels);
+        icetTileSetValidPixels(tile, offset, num_pixels);
     }
     return image;
 }
@@ -452,7 +445,7 @@ IceTImage icetReduceCompose(void)
     IceTBoolean correct = ICET_FALSE;
     IceTSparseImage input;
 
-    set_valid_pixels(-1, 0, 0);
+    icetTileSetValidPixels(-1, 0, 0);
     masks = icetStrategyAllTileMasks();
     if (masks == NULL) return icetImageNull();
     icetGetIntegerv(ICET_NUM_TILES, &plan.num_tiles);

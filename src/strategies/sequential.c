@@ -18,6 +18,7 @@
 #include <IceTDevTiming.h>
 
 #include "common.h"
+#include "tile_exchange.h"
 #include "../ice-t/frame_private.h"
 
 #include <stddef.h>
@@ -26,7 +27,7 @@
 #define SEQUENTIAL_GROUP_BUF  ICET_STRATEGY_BUFFER_1
 
 /* The compose group: ranks front-most first. */
-static const IceTInt *compose_group(IceTInt num_proc)
+static const IceTInt *compose_group(IceTInt rank_count)
 {
     IceTBoolean supports_ordering = ICET_FALSE;
     IceTInt *group;
@@ -37,23 +38,15 @@ static const IceTInt *compose_group(IceTInt num_proc)
         return icetUnsafeStateGetInteger(ICET_COMPOSITE_ORDER);
     }
     group = icetGetStateBuffer(SEQUENTIAL_GROUP_BUF,
-                        (IceTSizeType)(sizeof(IceTInt)*(size_t)num_proc));
+                        (IceTSizeType)(sizeof(IceTInt)*(size_t)rank_count));
     if (group == NULL) return NULL;
-    for (i = 0; i < num_proc; i++) group[i] = i;
+    for (i = 0; i < rank_count; i++) group[i] = i;
     return group;
-}
-
-static void set_valid_pixels(IceTInt tile, IceTSizeType offset,
-                             IceTSizeType num)
-{
-    icetStateSetInteger(ICET_VALID_PIXELS_TILE, tile);
-    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, offset);
-    icetStateSetInteger(ICET_VALID_PIXELS_NUM, num);
 }
 
 IceTImage icetSequentialCompose(void)
 {
-    IceTInt num_tiles = 0, num_proc = 0, rank = 0;
+    IceTInt tile_count = 0, rank_count = 0, rank = 0;
     IceTEnum si_strategy = ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC;
     IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
     IceTBoolean correct = ICET_FALSE;
@@ -63,14 +56,14 @@ IceTImage icetSequentialCompose(void)
     IceTImage result = icetImageNull();
     IceTInt tile;
 
-    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
-    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    icetGetIntegerv(ICET_NUM_TILES, &tile_count);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &rank_count);
     icetGetIntegerv(ICET_RANK, &rank);
     icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &si_strategy);
     icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
-    group = compose_group(num_proc);
+    group = compose_group(rank_count);
     if (group == NULL) return result;
-    if (!collect && num_tiles > 1) {
+    if (!collect && tile_count > 1) {
         icetRaiseWarning(ICET_INVALID_OPERATION,
                          "The sequential strategy collects the images of"
                          " several tiles even without ICET_COLLECT_IMAGES.");
@@ -78,13 +71,13 @@ IceTImage icetSequentialCompose(void)
     }
     tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
-    set_valid_pixels(-1, 0, 0);
+    icetTileSetValidPixels(-1, 0, 0);
 
-    for (tile = 0; tile < num_tiles; tile++) {
+    for (tile = 0; tile < tile_count; tile++) {
         const IceTInt width = tiles[4*tile + 2];
         const IceTInt height = tiles[4*tile + 3];
         const IceTInt display = display_nodes[tile];
-        IceTInt dest = icetFindRankInGroup(group, num_proc, display);
+        IceTInt dest = icetFindRankInGroup(group, rank_count, display);
         IceTSparseImage input = icetGetCompressedTileImage(tile);
         IceTSparseImage piece;
         IceTSizeType offset = 0;
@@ -96,7 +89,7 @@ IceTImage icetSequentialCompose(void)
                            (int)tile);
             return icetImageNull();
         }
-        icetInvokeSingleImageStrategy(si_strategy, group, num_proc, dest,
+        icetInvokeSingleImageStrategy(si_strategy, group, rank_count, dest,
                                       input, &piece, &offset);
         num_pixels = icetSparseImageGetNumPixels(piece);
 
@@ -106,7 +99,7 @@ IceTImage icetSequentialCompose(void)
                 tile_image = icetGetStateBufferImage(SEQUENTIAL_RESULT_BUF,
                                                      width, height);
             }
-            icetSingleImageCollect(group, num_proc, dest, piece, offset,
+            icetSingleImageCollect(group, rank_count, dest, piece, offset,
                                    tile_image);
             if (rank == display) {
                 if (correct) {
@@ -114,7 +107,7 @@ IceTImage icetSequentialCompose(void)
                     icetImageCorrectBackground(tile_image);
                     icetTimingBlendEnd();
                 }
-                set_valid_pixels(tile, 0, width*height);
+                icetTileSetValidPixels(tile, 0, width*height);
                 result = tile_image;
             }
         } else {
@@ -129,7 +122,7 @@ IceTImage icetSequentialCompose(void)
                 } else {
                     icetDecompressSubImage(piece, offset, result);
                 }
-                set_valid_pixels(tile, offset, num_pixels);
+                icetTileSetValidPixels(tile, offset, num_pixels);
             }
         }
     }

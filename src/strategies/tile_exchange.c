@@ -37,8 +37,8 @@ static IceTBoolean header_fits(const IceTVoid *buffer,
     IceTEnum depth_format = ICET_IMAGE_DEPTH_NONE;
 
     memcpy(header, buffer, sizeof(header));
-    icetGetEnumv(ICET_COLOR_FORMAT, &color_format);
-    icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);
+    icetGetEnumv(ICET_COLOR_FORMAT, &color_format); /* of this frame */
+    icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);  /* of this frame */
     return header[ICET_IMAGE_MAGIC_NUM_INDEX] == ICET_SPARSE_IMAGE_MAGIC_NUM
         && (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX] == color_format
         && (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX] == depth_format
@@ -155,7 +155,11 @@ void icetTileDecompress(IceTSparseImage image, IceTSizeType offset,
 void icetTileSetValidPixels(IceTInt tile, IceTSizeType offset,
                             IceTSizeType num)
 {
-    icetStateSetInteger(ICET_VALID_PIXELS_TILE, tile);
-    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, offset);
-    icetStateSetInteger(ICET_VALID_PIXELS_NUM, num);
+    /* The three travel together: which tile, and which of its pixels. */
+    const IceTEnum names[3] = {
+        ICET_VALID_PIXELS_TILE, ICET_VALID_PIXELS_OFFSET, ICET_VALID_PIXELS_NUM
+    };
+    const IceTInt values[3] = { tile, offset, num };
+    int i;
+    for (i = 0; i < 3; i++) icetStateSetInteger(names[i], values[i]);
 }

@@ -17,15 +17,15 @@
 
 #include <stddef.h>
 
-static IceTBoolean masks_current(IceTInt num_proc, IceTInt num_tiles)
+static IceTBoolean masks_current(IceTInt rank_count, IceTInt tile_count)
 {
     IceTTimeStamp mine = icetStateGetTime(ICET_CONTAINED_TILES_MASK);
     return icetStateGetType(ICET_ALL_CONTAINED_TILES_MASKS) == ICET_BOOLEAN
         && icetStateGetNumEntries(ICET_ALL_CONTAINED_TILES_MASKS)
-               == (IceTSizeType)num_proc*num_tiles
+               == (IceTSizeType)rank_count*tile_count
         && icetStateGetTime(ICET_ALL_CONTAINED_TILES_MASKS) > mine
         && icetStateGetType(ICET_TILE_CONTRIB_COUNTS) == ICET_INT
-        && icetStateGetNumEntries(ICET_TILE_CONTRIB_COUNTS) == num_tiles
+        && icetStateGetNumEntries(ICET_TILE_CONTRIB_COUNTS) == tile_count
         && icetStateGetTime(ICET_TILE_CONTRIB_COUNTS) > mine
         && icetStateGetType(ICET_TOTAL_IMAGE_COUNT) == ICET_INT
         && icetStateGetTime(ICET_TOTAL_IMAGE_COUNT) > mine;
@@ -33,40 +33,40 @@ static IceTBoolean masks_current(IceTInt num_proc, IceTInt num_tiles)
 
 const IceTBoolean *icetStrategyAllTileMasks(void)
 {
-    IceTInt num_proc = 0, num_tiles = 0, total = 0;
+    IceTInt rank_count = 0, tile_count = 0, total = 0;
     IceTBoolean *all;
     IceTInt *counts;
     IceTInt proc, tile;
 
-    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
-    icetGetIntegerv(ICET_NUM_TILES, &num_tiles);
-    if (num_proc < 1 || num_tiles < 1
-        || icetStateGetNumEntries(ICET_CONTAINED_TILES_MASK) != num_tiles) {
+    icetGetIntegerv(ICET_NUM_PROCESSES, &rank_count);
+    icetGetIntegerv(ICET_NUM_TILES, &tile_count);
+    if (rank_count < 1 || tile_count < 1
+        || icetStateGetNumEntries(ICET_CONTAINED_TILES_MASK) != tile_count) {
         icetRaiseError(ICET_SANITY_CHECK_FAIL,
                        "No contained tiles for %d tiles on %d ranks.",
-                       (int)num_tiles, (int)num_proc);
+                       (int)tile_count, (int)rank_count);
         return NULL;
     }
-    if ((IceTInt64)num_proc*num_tiles > 0x7FFFFFFF) {
+    if ((IceTInt64)rank_count*tile_count > 0x7FFFFFFF) {
         icetRaiseError(ICET_OUT_OF_MEMORY,
                        "%d tiles on %d ranks: too many masks.",
-                       (int)num_tiles, (int)num_proc);
+                       (int)tile_count, (int)rank_count);
         return NULL;
     }
-    if (masks_current(num_proc, num_tiles)) {
+    if (masks_current(rank_count, tile_count)) {
         return icetUnsafeStateGetBoolean(ICET_ALL_CONTAINED_TILES_MASKS);
     }
 
     all = icetStateAllocateBoolean(ICET_ALL_CONTAINED_TILES_MASKS,
-                                   num_proc*num_tiles);
-    counts = icetStateAllocateInteger(ICET_TILE_CONTRIB_COUNTS, num_tiles);
+                                   rank_count*tile_count);
+    counts = icetStateAllocateInteger(ICET_TILE_CONTRIB_COUNTS, tile_count);
     if (all == NULL || counts == NULL) return NULL;
     icetCommAllgather(icetUnsafeStateGetBoolean(ICET_CONTAINED_TILES_MASK),
-                      num_tiles, ICET_BOOLEAN, all);
-    for (tile = 0; tile < num_tiles; tile++) {
+                      tile_count, ICET_BOOLEAN, all);
+    for (tile = 0; tile < tile_count; tile++) {
         IceTInt count = 0;
-        for (proc = 0; proc < num_proc; proc++) {
-            if (all[proc*num_tiles + tile]) count++;
+        for (proc = 0; proc < rank_count; proc++) {
+            if (all[proc*tile_count + tile]) count++;
         }
         counts[tile] = count;
         total += count;

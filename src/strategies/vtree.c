@@ -32,6 +32,7 @@
 #include <IceTDevState.h>
 
 #include "common.h"
+#include "tile_exchange.h"
 #include "tile_masks.h"
 
 #include <stddef.h>
@@ -242,9 +243,7 @@ IceTImage icetVtreeCompose(void)
     IceTByte *spare = NULL;
     IceTImage result;
 
-    icetStateSetInteger(ICET_VALID_PIXELS_TILE, -1);
-    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, 0);
-    icetStateSetInteger(ICET_VALID_PIXELS_NUM, 0);
+    icetTileSetValidPixels(-1, 0, 0);
     masks = icetStrategyAllTileMasks();
     if (masks == NULL) return icetImageNull();
     icetGetIntegerv(ICET_NUM_TILES, &plan.num_tiles);
@@ -285,9 +284,6 @@ IceTImage icetVtreeCompose(void)
     } else {
         icetDecompressImage(held[displayed].image, result);
     }
-    icetStateSetInteger(ICET_VALID_PIXELS_TILE, displayed);
-    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, 0);
-    icetStateSetInteger(ICET_VALID_PIXELS_NUM,
-                        icetImageGetNumPixels(result));
+    icetTileSetValidPixels(displayed, 0, icetImageGetNumPixels(result));
     return result;
 }
