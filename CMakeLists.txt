@@ -96,6 +96,12 @@ target_include_directories(IceTCore PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/include>
   $<INSTALL_INTERFACE:${ICET_INSTALL_INCLUDE_DIR}>)
 target_compile_options(IceTCore PRIVATE ${ICET_WARNING_FLAGS})
+# The layered blend is one code path on every machine: no fused
+# multiply-add (doc/layered.md, "Bitwise identity").
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/ice-t/decompress_layered.c
+    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
 if(UNIX)
   target_link_libraries(IceTCore PUBLIC m)
 endif()

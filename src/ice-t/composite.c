@@ -10,6 +10,7 @@
  */
 
 #include "sparse_records.h"
+#include "layered_private.h"
 
 #include <IceTDevImage.h>
 #include <IceTDevTiming.h>
@@ -152,6 +153,115 @@
 #define ICETCC_FUNCTION      icetCompositeSparseBlendFloat
 #define ICETCC_SPLIT_NAME(x) x##Classic
 #define ICETCC_MERGE(f, b, w) ICET_FLOAT_PAIR(f, b, w)
+#include "cc_composite_body.h"
+
+/* ---- Layered: fragment lists merged by depth ----------------------------
+ *
+ * No blending here: a pixel's fragments from different ranks interleave in
+ * depth, so they are kept until the last stage (decompress_layered.c).
+ * The order is icetFragmentBefore's, so the merged bytes do not depend on
+ * which image is the front argument.  A pixel whose merged count would not
+ * fit IceTLayerCount keeps its front-most fragments and is noted. */
+
+#define ICETS_NAME(x) x##Layered
+#define ICETS_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETS_READ_RUN_EXTRA(p, c) \
+    ((c)->frags_left = (IceTSizeType)icetLoadU32(p))
+#define ICETS_WRITE_RUN_EXTRA(p, w) icetStoreU32((p), (IceTUInt)(w)->frags)
+#define ICETS_SECTION_BYTES(c, active)                                       \
+    ((active) == 0 ? (IceTInt64)0                                            \
+     : (IceTInt64)(active)*ICET_LAYER_COUNT_BYTES                            \
+       + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
+/* Whole stretches only: the composite takes k = the rest of a run, or
+ * walks (a stretch shorter than the run's rest). */
+static void icetLayeredTake(const IceTSparseCursor *c, IceTSizeType k,
+                            IceTSizeType *bytes, IceTSizeType *frags)
+{
+    IceTSizeType i, f = 0, b = 0;
+    if (k == c->active_left) {
+        *bytes = k*ICET_LAYER_COUNT_BYTES + c->frags_left*c->unit;
+        *frags = c->frags_left;
+        return;
+    }
+    for (i = 0; i < k; i++) {
+        IceTSizeType n = icetLoadLayerCount(c->pos + b);
+        if (n > c->frags_left - f) n = c->frags_left - f;
+        f += n;
+        b += ICET_LAYER_COUNT_BYTES + n*c->unit;
+    }
+    *bytes = b;
+    *frags = f;
+}
+#define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
+    icetLayeredTake((c), (k), &(bytes), &(frags))
+#include "split_body.h"
+
+static IceTBoolean icet_layer_overflow = ICET_FALSE;
+
+void icetLayeredResetOverflow(void)
+{
+    icet_layer_overflow = ICET_FALSE;
+}
+
+IceTBoolean icetLayeredOverflowed(void)
+{
+    return icet_layer_overflow;
+}
+
+static inline void icetMergeFragments(IceTSparseCursor *f,
+                                      IceTSparseCursor *b,
+                                      IceTSparseWriter *w,
+                                      IceTSizeType color_bytes)
+{
+    const IceTSizeType frag = color_bytes + 4;
+    IceTSizeType nf = icetLoadLayerCount(f->pos);
+    IceTSizeType nb = icetLoadLayerCount(b->pos);
+    const IceTByte *pf, *pb, *ef, *eb;
+    IceTSizeType total, written = 0;
+    IceTByte *count_at = w->out;
+    /* Counts beyond the runs' totals are corrupt: clamp, never overrun. */
+    if (nf > f->frags_left) nf = f->frags_left;
+    if (nb > b->frags_left) nb = b->frags_left;
+    pf = f->pos + ICET_LAYER_COUNT_BYTES;
+    pb = b->pos + ICET_LAYER_COUNT_BYTES;
+    ef = pf + nf*frag;
+    eb = pb + nb*frag;
+    total = nf + nb;
+    if ((IceTInt64)total > ICET_LAYER_COUNT_MAX) {
+        total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
+        icet_layer_overflow = ICET_TRUE;
+    }
+    w->out += ICET_LAYER_COUNT_BYTES;
+    while (written < total) {
+        const IceTByte **from;
+        if (pb >= eb) {
+            from = &pf;
+        } else if (pf >= ef) {
+            from = &pb;
+        } else {
+            from = icetFragmentBefore(pb, pf, color_bytes) ? &pb : &pf;
+        }
+        memcpy(w->out, *from, (size_t)frag);
+        w->out += frag;
+        *from += frag;
+        written++;
+    }
+    icetStoreLayerCount(count_at, total);
+    f->pos = ef;
+    b->pos = eb;
+    f->frags_left -= nf;
+    b->frags_left -= nb;
+    w->frags += total;
+}
+
+#define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte
+#define ICETCC_SPLIT_NAME(x) x##Layered
+#define ICETCC_MERGE(f, b, w) icetMergeFragments((f), (b), (w), 4)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseLayeredFloat
+#define ICETCC_SPLIT_NAME(x) x##Layered
+#define ICETCC_MERGE(f, b, w) icetMergeFragments((f), (b), (w), 16)
 #include "cc_composite_body.h"
 
 #undef ICET_Z_INTO
@@ -437,12 +547,153 @@ icetCompressedComposite(IceTImage destBuffer,
 
 /* ---- Sparse with sparse ------------------------------------------------- */
 
+static void
+icetCompressedCompressedCompositeClassic(const IceTSparseImage front_buffer,
+                                         const IceTSparseImage back_buffer,
+                                         IceTSparseImage dest_buffer,
+                                         const char *who);
+
+/* Layered sparse with sparse; dest was checked to differ from both. */
+static void icetCompositeLayered(const IceTSparseImage front_buffer,
+                                 const IceTSparseImage back_buffer,
+                                 IceTSparseImage dest_buffer,
+                                 const char *who)
+{
+    const IceTInt *fh, *bh;
+    IceTEnum color_format;
+    IceTSizeType width, height, n, frag;
+    IceTSparseCursor front, back;
+    IceTByte *out, *end;
+
+    if (!icetSparseLayeredImageUsable(front_buffer, who)
+        || !icetSparseLayeredImageUsable(back_buffer, who)
+        || !icetSparseLayeredImageUsable(dest_buffer, who)) {
+        return;
+    }
+    fh = icetSparseImageHeaderConst(front_buffer);
+    bh = icetSparseImageHeaderConst(back_buffer);
+    color_format = (IceTEnum)fh[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    width = fh[ICET_IMAGE_WIDTH_INDEX];
+    height = fh[ICET_IMAGE_HEIGHT_INDEX];
+    n = width*height;
+    if (color_format != (IceTEnum)bh[ICET_IMAGE_COLOR_FORMAT_INDEX]
+        || (color_format != ICET_IMAGE_COLOR_RGBA_UBYTE
+            && color_format != ICET_IMAGE_COLOR_RGBA_FLOAT)) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: layered colour formats 0x%X"
+                       " and 0x%X cannot be merged.", who,
+                       (unsigned)color_format,
+                       (unsigned)bh[ICET_IMAGE_COLOR_FORMAT_INDEX]);
+        return;
+    }
+    if (n != bh[ICET_IMAGE_WIDTH_INDEX]*bh[ICET_IMAGE_HEIGHT_INDEX]) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: images of %d and %d pixels.",
+                       who, (int)n,
+                       (int)(bh[ICET_IMAGE_WIDTH_INDEX]
+                             *bh[ICET_IMAGE_HEIGHT_INDEX]));
+        return;
+    }
+    frag = icetLayeredFragmentBytes(color_format);
+    CursorInitLayered(&front, icetSparseImageRunsConst(front_buffer),
+                      (const IceTByte *)fh
+                          + fh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
+    CursorInitLayered(&back, icetSparseImageRunsConst(back_buffer),
+                      (const IceTByte *)bh
+                          + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
+    if (!icetSparseLayeredPrepareOutput(dest_buffer, color_format, width,
+                                        height, who)) {
+        icetSparseImageMakeEmpty(dest_buffer);
+        return;
+    }
+    out = icetSparseImageRuns(dest_buffer);
+    icetTimingLayerMergeBegin();
+    end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+        ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
+        : icetCompositeSparseLayeredFloat(&front, &back, n, out);
+    icetTimingLayerMergeEnd();
+    if (end == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",
+                       who);
+        icetSparseImageMakeEmpty(dest_buffer);
+        return;
+    }
+    icetSparseImageSetUsedBytes(dest_buffer, end);
+}
+
+IceTSparseImage
+icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
+                                       const IceTSparseImage back_image,
+                                       IceTEnum dest_buffer_pname)
+{
+    static const char who[] = "icetCompressedCompressedCompositeAlloc";
+    IceTInt64 bytes;
+    IceTSparseImage dest;
+    IceTInt *header;
+    const IceTInt *fh = icetSparseImageHeaderConst(front_image);
+    const IceTInt *bh = icetSparseImageHeaderConst(back_image);
+    if (fh == NULL || bh == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: null sparse image.", who);
+        return icetSparseImageNull();
+    }
+    /* The merge has no more runs than both inputs together, and at most
+     * one record per pixel of each. */
+    bytes = (IceTInt64)fh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX]
+          + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
+    if (!icetSparseImageHeaderIsLayered(fh)) {
+        IceTInt64 classic = icetSparseBoundBytes(
+            icetSparseImageRecordBytes(fh),
+            (IceTInt64)fh[ICET_IMAGE_WIDTH_INDEX]*fh[ICET_IMAGE_HEIGHT_INDEX]);
+        if (classic > bytes) bytes = classic;
+    }
+    bytes = (bytes + 7) & ~(IceTInt64)7;
+    if (bytes < 0 || bytes > 0x7FFFFFFF) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: images too large.", who);
+        return icetSparseImageNull();
+    }
+    if (icetSparseImageHeaderIsLayered(fh)) {
+        dest = icetSparseLayeredImageAssignBuffer(
+            icetGetStateBuffer(dest_buffer_pname, (IceTSizeType)bytes),
+            fh[ICET_IMAGE_WIDTH_INDEX], fh[ICET_IMAGE_HEIGHT_INDEX]);
+    } else {
+        dest = icetSparseImageAssignBuffer(
+            icetGetStateBuffer(dest_buffer_pname, (IceTSizeType)bytes),
+            fh[ICET_IMAGE_WIDTH_INDEX], fh[ICET_IMAGE_HEIGHT_INDEX]);
+    }
+    header = icetSparseImageHeader(dest);
+    if (header == NULL) return dest;
+    header[ICET_IMAGE_COLOR_FORMAT_INDEX] = fh[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = fh[ICET_IMAGE_DEPTH_FORMAT_INDEX];
+    icetCompressedCompressedComposite(front_image, back_image, dest);
+    return dest;
+}
+
 void
 icetCompressedCompressedComposite(const IceTSparseImage front_buffer,
                                        const IceTSparseImage back_buffer,
                                        IceTSparseImage dest_buffer)
 {
     static const char who[] = "icetCompressedCompressedComposite";
+    if (icetSparseImageIsLayered(front_buffer)
+        || icetSparseImageIsLayered(back_buffer)) {
+        if (icetSparseImageEqual(dest_buffer, front_buffer)
+            || icetSparseImageEqual(dest_buffer, back_buffer)) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "%s: the output must differ from both inputs.",
+                           who);
+            return;
+        }
+        icetCompositeLayered(front_buffer, back_buffer, dest_buffer, who);
+        return;
+    }
+    icetCompressedCompressedCompositeClassic(front_buffer, back_buffer,
+                                             dest_buffer, who);
+}
+
+static void
+icetCompressedCompressedCompositeClassic(const IceTSparseImage front_buffer,
+                                         const IceTSparseImage back_buffer,
+                                         IceTSparseImage dest_buffer,
+                                         const char *who)
+{
     const IceTEnum mode = icetCurrentCompositeMode();
     const IceTInt *fh, *bh;
     IceTEnum color_format, depth_format;

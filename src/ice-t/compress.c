@@ -8,6 +8,7 @@
  */
 
 #include "sparse_records.h"
+#include "layered_private.h"
 
 #include <IceTDevImage.h>
 #include <IceTDevTiming.h>
@@ -54,6 +55,154 @@
 
 #undef ICETC_Z_ACTIVE
 
+/* ---- Layered instantiations ---------------------------------------------
+ *
+ * The source is the caller's fragment buffers: element p*L + l is layer l
+ * of pixel p.  A fragment is empty iff its alpha is exactly 0; a pixel's
+ * fragments count up to the first empty one, and nothing after it is
+ * read.  The depths read are checked as they are read (finite, in [0, 1],
+ * non-decreasing); problems are noted here and raised once per image. */
+
+static IceTSizeType icet_layers;        /* L of the source being encoded */
+static int icet_layered_bad_depth;      /* NaN or outside [0, 1] */
+static int icet_layered_bad_order;      /* a depth before its predecessor */
+static int icet_layered_ties;           /* equal depths in one pixel */
+
+static inline void icetLayeredCheckDepth(IceTFloat d, IceTFloat prev)
+{
+    if (!(d >= 0.0f && d <= 1.0f)) {
+        icet_layered_bad_depth = 1;
+    } else if (d < prev) {
+        icet_layered_bad_order = 1;
+    } else if (d == prev) {
+        icet_layered_ties = 1;
+    }
+}
+
+static inline IceTSizeType icetLayeredCount(const IceTByte *cp,
+                                            const IceTByte *dp,
+                                            IceTSizeType color_bytes,
+                                            IceTSizeType alpha_offset,
+                                            int is_float)
+{
+    IceTSizeType n = 0;
+    IceTFloat prev = 0.0f;
+    while (n < icet_layers) {
+        const IceTByte *alpha = cp + n*color_bytes + alpha_offset;
+        IceTFloat d;
+        if (is_float ? icetLoadF32(alpha) == 0.0f : *alpha == 0) break;
+        d = icetLoadF32(dp + 4*n);
+        if (n == 0) {
+            if (!(d >= 0.0f && d <= 1.0f)) icet_layered_bad_depth = 1;
+        } else {
+            icetLayeredCheckDepth(d, prev);
+        }
+        prev = d;
+        n++;
+    }
+    return n;
+}
+
+/* Z_BUFFER with layered input: the front-most fragment is the pixel. */
+static inline int icetLayeredFrontActive(const IceTByte *cp,
+                                         const IceTByte *dp,
+                                         IceTSizeType alpha_offset,
+                                         int is_float)
+{
+    IceTFloat d;
+    if (icet_layers == 0) return 0;
+    if (is_float ? icetLoadF32(cp + alpha_offset) == 0.0f
+                 : cp[alpha_offset] == 0) {
+        return 0;
+    }
+    d = icetLoadF32(dp);
+    if (!(d >= 0.0f && d <= 1.0f)) icet_layered_bad_depth = 1;
+    return 1;
+}
+
+#define ICETC_FUNCTION        icetCompressLayeredUByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_ACTIVE(cp, dp)  (icet_layers > 0 && (cp)[3] != 0)
+#define ICETC_PIXEL_ELEMENTS  icet_layers
+#define ICETC_RUN_HEADER_BYTES 12
+#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
+    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
+    ((n) = icetLayeredCount((cp), (dp), 4, 3, 0))
+#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
+    do {                                                                     \
+        icetStoreLayerCount((out), (n));                                     \
+        (out) += ICET_LAYER_COUNT_BYTES;                                     \
+    } while (0)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayeredFloat
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_ACTIVE(cp, dp)  \
+    (icet_layers > 0 && icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_PIXEL_ELEMENTS  icet_layers
+#define ICETC_RUN_HEADER_BYTES 12
+#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
+    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
+    ((n) = icetLayeredCount((cp), (dp), 16, 12, 1))
+#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
+    do {                                                                     \
+        icetStoreLayerCount((out), (n));                                     \
+        (out) += ICET_LAYER_COUNT_BYTES;                                     \
+    } while (0)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayeredFrontUByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_ACTIVE(cp, dp)  icetLayeredFrontActive((cp), (dp), 3, 0)
+#define ICETC_PIXEL_ELEMENTS  icet_layers
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayeredFrontFloat
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_ACTIVE(cp, dp)  icetLayeredFrontActive((cp), (dp), 12, 1)
+#define ICETC_PIXEL_ELEMENTS  icet_layers
+#include "compress_body.h"
+
+/* Sorting the fragments of one pixel: only runs of equal depths move. */
+static void icetSortPixelFragments(IceTByte *first, IceTSizeType n,
+                                   IceTSizeType color_bytes)
+{
+    const IceTSizeType frag = color_bytes + 4;
+    IceTByte held[20];
+    IceTSizeType i, j;
+    for (i = 1; i < n; i++) {
+        memcpy(held, first + i*frag, (size_t)frag);
+        for (j = i; j > 0 && icetFragmentBefore(held, first + (j - 1)*frag,
+                                                color_bytes); j--) {
+            memcpy(first + j*frag, first + (j - 1)*frag, (size_t)frag);
+        }
+        memcpy(first + j*frag, held, (size_t)frag);
+    }
+}
+
+void icetLayeredCanonicalize(IceTByte *runs, const IceTByte *end,
+                             IceTSizeType color_bytes)
+{
+    const IceTSizeType frag = color_bytes + 4;
+    IceTByte *pos = runs;
+    while (end - pos >= ICET_LAYERED_RUN_HEADER_BYTES) {
+        IceTUInt active = icetLoadU32(pos + 4), i;
+        pos += ICET_LAYERED_RUN_HEADER_BYTES;
+        for (i = 0; i < active; i++) {
+            IceTSizeType n = icetLoadLayerCount(pos);
+            pos += ICET_LAYER_COUNT_BYTES;
+            if (n > 1) icetSortPixelFragments(pos, n, color_bytes);
+            pos += n*frag;
+        }
+    }
+}
+
 /* ---- Dispatch ----------------------------------------------------------- */
 
 /* Stands in for an absent colour or depth array so the bodies never do
@@ -70,6 +219,90 @@ static void icetCompressLeaveCleared(IceTSparseImage out)
                                   *header[ICET_IMAGE_HEIGHT_INDEX]));
     icetStoreU32(runs + 4, 0);
     icetSparseImageSetUsedBytes(out, runs + 8);
+}
+
+/* The layered encodings of icetCompressWalkImage: BLEND gives a sparse
+ * layered image (out must be one, made for at least the source's layer
+ * count); Z_BUFFER the classic sparse image of the front-most fragments. */
+static void icetCompressWalkLayered(const IceTImage image,
+                                    IceTCompressWalk *walk,
+                                    IceTSizeType out_width,
+                                    IceTSizeType out_height,
+                                    IceTSparseImage out,
+                                    const char *who)
+{
+    const IceTEnum mode = icetCurrentCompositeMode();
+    const IceTEnum in_color = icetImageGetColorFormat(image);
+    const IceTSizeType layers = icetLayeredImageGetNumLayers(image);
+    IceTByte *end = NULL;
+    IceTBoolean ok;
+
+    if (icetImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT
+        || (in_color != ICET_IMAGE_COLOR_RGBA_UBYTE
+            && in_color != ICET_IMAGE_COLOR_RGBA_FLOAT)) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s: layered images need RGBA_UBYTE or RGBA_FLOAT"
+                       " colour and DEPTH_FLOAT depth.", who);
+        icetSparseImageMakeEmpty(out);
+        return;
+    }
+    if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        ok = icetSparseLayeredPrepareOutput(out, in_color, out_width,
+                                            out_height, who);
+    } else if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
+        ok = icetSparseImagePrepareOutput(out, in_color,
+                                          ICET_IMAGE_DEPTH_FLOAT, out_width,
+                                          out_height, who);
+    } else {
+        icetRaiseError(ICET_INVALID_ENUM, "%s: bad composite mode 0x%X.",
+                       who, (unsigned)mode);
+        ok = ICET_FALSE;
+    }
+    if (!ok) {
+        icetSparseImageMakeEmpty(out);
+        return;
+    }
+    walk->color = icet_no_pixels;
+    walk->depth = icet_no_pixels;
+    if (layers > 0) {
+        walk->color = (const IceTByte *)icetImageGetColorConstVoid(image,
+                                                                   NULL);
+        walk->depth = (const IceTByte *)icetImageGetDepthConstVoid(image,
+                                                                   NULL);
+        if (walk->color == NULL || walk->depth == NULL) {
+            icetRaiseError(ICET_INVALID_VALUE, "%s: layered image without"
+                           " buffers.", who);
+            icetSparseImageMakeEmpty(out);
+            return;
+        }
+    }
+    icet_layers = layers;
+    icet_layered_bad_depth = 0;
+    icet_layered_bad_order = 0;
+    icet_layered_ties = 0;
+    if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        IceTByte *runs = icetSparseImageRuns(out);
+        end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+            ? icetCompressLayeredUByte(walk, runs)
+            : icetCompressLayeredFloat(walk, runs);
+        if (icet_layered_ties) {
+            icetLayeredCanonicalize(runs, end,
+                                    icetColorFormatBytes(in_color));
+        }
+    } else {
+        end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+            ? icetCompressLayeredFrontUByte(walk, icetSparseImageRuns(out))
+            : icetCompressLayeredFrontFloat(walk, icetSparseImageRuns(out));
+    }
+    icetSparseImageSetUsedBytes(out, end);
+    if (icet_layered_bad_depth) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: a fragment has a depth that"
+                       " is NaN or outside [0, 1].", who);
+    }
+    if (icet_layered_bad_order) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: the fragments of a pixel"
+                       " are not sorted front to back.", who);
+    }
 }
 
 /* Encodes with walk (whose first, count and geometry the caller set) into
@@ -90,6 +323,10 @@ static void icetCompressWalkImage(const IceTImage image,
     IceTByte *runs;
     IceTByte *end = NULL;
 
+    if (icetImageIsLayered(image)) {
+        icetCompressWalkLayered(image, walk, out_width, out_height, out, who);
+        return;
+    }
     if (!icetSparseImagePrepareOutput(out, in_color, out_depth,
                                       out_width, out_height, who)) {
         icetSparseImageMakeEmpty(out);

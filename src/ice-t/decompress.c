@@ -8,6 +8,7 @@
  */
 
 #include "sparse_records.h"
+#include "layered_private.h"
 
 #include <IceTDevImage.h>
 #include <IceTDevTiming.h>
@@ -139,6 +140,74 @@ static void icetReadBackground(IceTEnum sparse_color,
     }
 }
 
+/* Layered: every pixel's fragments blended back to front over the true
+ * background (so there is nothing to correct afterwards); the image's
+ * depth, if it has one, gets the front-most fragment's. */
+static void icetDecompressLayered(const IceTSparseImage compressed_image,
+                                  IceTSizeType offset,
+                                  IceTImage image,
+                                  const char *who)
+{
+    const IceTInt *header;
+    IceTEnum color_format;
+    IceTSizeType num_pixels, image_pixels, pixel_size, done;
+    IceTByte *color_out, *depth_out = NULL;
+
+    if (!icetSparseLayeredImageUsable(compressed_image, who)) return;
+    if (image.opaque_internals == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);
+        return;
+    }
+    header = icetSparseImageHeaderConst(compressed_image);
+    color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    num_pixels = header[ICET_IMAGE_WIDTH_INDEX]*header[ICET_IMAGE_HEIGHT_INDEX];
+    image_pixels = icetImageGetNumPixels(image);
+    if (color_format != icetImageGetColorFormat(image)
+        || (color_format != ICET_IMAGE_COLOR_RGBA_UBYTE
+            && color_format != ICET_IMAGE_COLOR_RGBA_FLOAT)) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: a layered image of colour"
+                       " 0x%X cannot be blended into an image of 0x%X.", who,
+                       (unsigned)color_format,
+                       (unsigned)icetImageGetColorFormat(image));
+        return;
+    }
+    if (offset < 0 || offset > image_pixels
+        || num_pixels > image_pixels - offset) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: %d pixels at offset %d do not fit in %d.", who,
+                       (int)num_pixels, (int)offset, (int)image_pixels);
+        return;
+    }
+    color_out = (IceTByte *)icetImageGetColorVoid(image, &pixel_size);
+    if (color_out == NULL) return;              /* read-only image */
+    color_out += (size_t)offset*pixel_size;
+    if (icetDepthFormatBytes(icetImageGetDepthFormat(image)) == 4) {
+        depth_out = (IceTByte *)icetImageGetDepthVoid(image, &pixel_size);
+        if (depth_out == NULL) return;
+        depth_out += (size_t)offset*pixel_size;
+    }
+    icetTimingBlendBegin();
+    done = icetDecodeLayered(color_format,
+                             icetSparseImageRunsConst(compressed_image),
+                             (const IceTByte *)header
+                                 + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
+                             num_pixels, color_out, depth_out);
+    if (done < num_pixels) {
+        IceTByte fill[12];
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "%s: corrupt sparse image (runs end after %d of %d"
+                       " pixels).", who, (int)done, (int)num_pixels);
+        icetStoreU32(fill, (IceTUInt)(num_pixels - done));
+        icetStoreU32(fill + 4, 0);
+        icetStoreU32(fill + 8, 0);
+        icetDecodeLayered(color_format, fill, fill + 12, num_pixels - done,
+                          color_out + (size_t)done
+                                      *icetColorFormatBytes(color_format),
+                          depth_out ? depth_out + (size_t)done*4 : NULL);
+    }
+    icetTimingBlendEnd();
+}
+
 static void icetDecompressCommon(const IceTSparseImage compressed_image,
                                  IceTSizeType offset,
                                  IceTImage image,
@@ -155,6 +224,10 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
     IceTDecodeFunction decode;
     const IceTByte *runs;
 
+    if (icetSparseImageIsLayered(compressed_image)) {
+        icetDecompressLayered(compressed_image, offset, image, who);
+        return;
+    }
     if (!icetSparseImageUsable(compressed_image, who)) return;
     if (image.opaque_internals == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: null image.", who);

@@ -29,10 +29,13 @@
  *                         header (default active * record bytes), as a
  *                         64-bit value.
  *   ICETD_RECORD_BYTES(rec)  bytes of the record at rec (default constant).
+ *   ICETD_PUT_DEPTH(dp, rec)  writes the depth of the active record rec
+ *                         at dp when the image has depth (default: depth
+ *                         1 when records hold none).
  * A layered decoder (fragments blended back to front into a flat image)
- * sets ICETD_DEPTH_BYTES 0 (no depth goes to the image), defines
- * ICETD_RECORD_BYTES (1 + n * fragment bytes) and a ICETD_PUT_COLOR that
- * blends the record's fragments over `background`.
+ * sets ICETD_DEPTH_BYTES 0, defines ICETD_RECORD_BYTES (count + n *
+ * fragment bytes), a ICETD_PUT_COLOR that blends the record's fragments
+ * over `background` and a ICETD_PUT_DEPTH giving the front-most depth.
  */
 
 #ifndef ICETD_FUNCTION
@@ -60,6 +63,12 @@
 #define ICETD_COPY_STRETCHES_ 0
 #else
 #define ICETD_RECORD_BYTES(rec) ICETD_CLASSIC_RECORD_
+#endif
+#ifdef ICETD_PUT_DEPTH
+#define ICETD_HAS_PUT_DEPTH_ 1
+#else
+#define ICETD_HAS_PUT_DEPTH_ 0
+#define ICETD_PUT_DEPTH(dp, rec)
 #endif
 #ifndef ICETD_SECTION_BYTES
 #define ICETD_SECTION_BYTES(header, active) \
@@ -115,11 +124,15 @@ static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
                     /* A record with depth implies an image with depth. */
                     memcpy(depth_out, pos + (ICETD_COLOR_BYTES), 4);
                     depth_out += 4;
+                } else if (ICETD_HAS_PUT_DEPTH_ && depth_out != NULL) {
+                    ICETD_PUT_DEPTH(depth_out, pos);
+                    depth_out += 4;
                 }
                 pos += ICETD_RECORD_BYTES(pos);
             }
         }
-        if ((ICETD_DEPTH_BYTES) == 0 && depth_out != NULL) {
+        if ((ICETD_DEPTH_BYTES) == 0 && !ICETD_HAS_PUT_DEPTH_
+            && depth_out != NULL) {
             for (i = 0; i < active; i++) {
                 memcpy(depth_out, &far_depth, 4);
                 depth_out += 4;
@@ -137,5 +150,7 @@ static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
 #undef ICETD_RUN_HEADER_BYTES
 #undef ICETD_SECTION_BYTES
 #undef ICETD_RECORD_BYTES
+#undef ICETD_PUT_DEPTH
+#undef ICETD_HAS_PUT_DEPTH_
 #undef ICETD_COPY_STRETCHES_
 #undef ICETD_CLASSIC_RECORD_

@@ -251,8 +251,8 @@ icetCompositeImage(const IceTVoid *color_buffer,
     begin_frame(projection_matrix, modelview_matrix, background_color);
     icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
     icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE);
-    buffers = icetGetStatePointerImage(ICET_RENDER_BUFFER, global[2],
-                                       global[3], color_buffer, depth_buffer);
+    buffers = icetFrameCallerBuffers(global[2], global[3], color_buffer,
+                                     depth_buffer);
     if (icetImageIsNull(buffers)) {
         icetTimingDrawFrameEnd();
         return buffers;

@@ -18,4 +18,15 @@ void icetFrameRenderSize(IceTInt *width, IceTInt *height);
  * coordinates, may be NULL) further limits the contained viewport. */
 void icetFrameProjectBounds(const IceTInt *valid_viewport);
 
+/* The image of the caller's buffers for icetCompositeImage; a layered
+ * pointer image while icetCompositeLayeredImage runs (frame_layered.c). */
+IceTImage icetFrameCallerBuffers(IceTSizeType width,
+                                 IceTSizeType height,
+                                 const IceTVoid *color_buffer,
+                                 const IceTVoid *depth_buffer);
+/* The layer count of this frame's layered buffers, or -1 when the frame
+ * composites classic images (or layered ones in Z_BUFFER mode, which go
+ * through the classic path as their front-most fragments). */
+IceTSizeType icetFrameLayeredSparseLayers(void);
+
 #endif /* ICET_FRAME_PRIVATE_H */

@@ -6,6 +6,7 @@
  */
 
 #include "image_layout.h"
+#include "layered_private.h"
 
 #include <IceTDevDiagnostics.h>
 #include <IceTDevState.h>
@@ -109,7 +110,9 @@ icetImageEqual(const IceTImage image1, const IceTImage image2)
 static const IceTVoid *color_data(const IceTImage image)
 {
     if (icetImageIsPointerImage(image)) {
-        return icetImagePointerAt(image, ICET_IMAGE_POINTER_COLOR_OFFSET);
+        return icetImagePointerAt(image, icetImageIsLayered(image)
+                                  ? ICET_LAYERED_POINTER_COLOR_OFFSET
+                                  : ICET_IMAGE_POINTER_COLOR_OFFSET);
     }
     return (const IceTByte *)image.opaque_internals + ICET_IMAGE_HEADER_BYTES;
 }
@@ -117,7 +120,9 @@ static const IceTVoid *color_data(const IceTImage image)
 static const IceTVoid *depth_data(const IceTImage image)
 {
     if (icetImageIsPointerImage(image)) {
-        return icetImagePointerAt(image, ICET_IMAGE_POINTER_DEPTH_OFFSET);
+        return icetImagePointerAt(image, icetImageIsLayered(image)
+                                  ? ICET_LAYERED_POINTER_DEPTH_OFFSET
+                                  : ICET_IMAGE_POINTER_DEPTH_OFFSET);
     }
     return (const IceTByte *)image.opaque_internals + ICET_IMAGE_HEADER_BYTES
         + icetImageGetNumPixels(image)
@@ -527,6 +532,14 @@ static IceTBoolean header_valid(const IceTInt *header,
     IceTSizeType height = header[ICET_IMAGE_HEIGHT_INDEX];
     IceTInt64 bytes;
 
+    if (allow_pointers && magic == ICET_LAYERED_IMAGE_POINTERS_MAGIC_NUM) {
+        return icetColorFormatValid(color_format)
+            && icetDepthFormatValid(depth_format)
+            && dimensions_valid(width, height)
+            && header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] == -1
+            && (buffer_bytes < 0
+                || buffer_bytes >= icetLayeredImagePointerBufferSize());
+    }
     if (magic != ICET_IMAGE_MAGIC_NUM
         && !(allow_pointers && magic == ICET_IMAGE_POINTERS_MAGIC_NUM)) {
         return ICET_FALSE;

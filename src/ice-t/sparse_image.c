@@ -7,6 +7,7 @@
  */
 
 #include "image_layout.h"
+#include "layered_private.h"
 
 #include <IceTDevDiagnostics.h>
 #include <IceTDevState.h>
@@ -146,11 +147,20 @@ void
 icetClearSparseImage(IceTSparseImage image)
 {
     IceTInt *header = icetSparseImageHeader(image);
-    IceTRunLengthType run[2];
+    IceTRunLengthType run[3];
     if (header == NULL) return;
     run[0] = (IceTRunLengthType)icetSparseImageGetNumPixels(image);
     run[1] = 0;
-    memcpy(header + ICET_IMAGE_DATA_START_INDEX, run, sizeof(run));
+    run[2] = 0;
+    if (header[ICET_IMAGE_MAGIC_NUM_INDEX]
+            == (IceTInt)ICET_SPARSE_LAYERED_IMAGE_MAGIC_NUM) {
+        /* Layered runs carry a fragment total: (n, 0, 0). */
+        memcpy(header + ICET_IMAGE_DATA_START_INDEX, run, sizeof(run));
+        header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] =
+            ICET_SPARSE_LAYERED_CLEARED_BYTES;
+        return;
+    }
+    memcpy(header + ICET_IMAGE_DATA_START_INDEX, run, 2*sizeof(run[0]));
     header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] =
         ICET_SPARSE_IMAGE_CLEARED_BYTES;
 }
@@ -275,6 +285,43 @@ static IceTBoolean runs_valid(const IceTByte *data,
     return pixels == num_pixels;
 }
 
+/* Layered images have no size bound (the layer count is not stored), so
+ * every run and count is walked instead. */
+static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
+{
+    IceTSparseImage image = icetSparseImageNull();
+    const IceTEnum color_format =
+        (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    const IceTInt64 used = header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
+    IceTInt64 num_pixels;
+    if (!icetColorFormatValid(color_format)
+        || header[ICET_IMAGE_DEPTH_FORMAT_INDEX]
+               != (IceTInt)ICET_IMAGE_DEPTH_FLOAT
+        || !dimensions_valid(header[ICET_IMAGE_WIDTH_INDEX],
+                             header[ICET_IMAGE_HEIGHT_INDEX])
+        || used < ICET_IMAGE_HEADER_BYTES) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Received buffer is not a sparse layered image.");
+        return image;
+    }
+    num_pixels = (IceTInt64)header[ICET_IMAGE_WIDTH_INDEX]
+        *header[ICET_IMAGE_HEIGHT_INDEX];
+    if (!icetSparseLayeredRunsValid(
+            (const IceTByte *)buffer + ICET_IMAGE_HEADER_BYTES,
+            used - ICET_IMAGE_HEADER_BYTES, num_pixels,
+            icetLayeredFragmentBytes(color_format))) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Received sparse layered image of %lld bytes is"
+                       " inconsistent with its %lld pixels.",
+                       (long long)used, (long long)num_pixels);
+        return image;
+    }
+    header[ICET_IMAGE_MAX_NUM_PIXELS_INDEX] = (IceTInt)num_pixels;
+    memcpy(buffer, header, ICET_IMAGE_HEADER_BYTES);
+    image.opaque_internals = buffer;
+    return image;
+}
+
 /* A sparse image is sent as its first field-6 bytes, so field 6 must lie
  * between the header and the bound for its size.  The capacity (field 5)
  * becomes the received pixel count; the buffer is written only when the
@@ -294,6 +341,10 @@ icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
         return image;
     }
     memcpy(header, buffer, sizeof(header));
+    if (header[ICET_IMAGE_MAGIC_NUM_INDEX]
+            == (IceTInt)ICET_SPARSE_LAYERED_IMAGE_MAGIC_NUM) {
+        return unpackage_layered(buffer, header);
+    }
     color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
     depth_format = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
     used = header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];

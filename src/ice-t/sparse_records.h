@@ -205,7 +205,8 @@ static inline void icetSparseImageMakeEmpty(IceTSparseImage image)
 {
     IceTInt *header = icetSparseImageHeader(image);
     if (header == NULL
-        || header[ICET_IMAGE_MAGIC_NUM_INDEX] != ICET_SPARSE_IMAGE_MAGIC_NUM) {
+        || (header[ICET_IMAGE_MAGIC_NUM_INDEX] & ~ICET_IMAGE_FLAG_LAYERED)
+               != ICET_SPARSE_IMAGE_MAGIC_NUM) {
         return;
     }
     header[ICET_IMAGE_WIDTH_INDEX] = 0;

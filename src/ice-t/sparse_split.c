@@ -7,11 +7,48 @@
  */
 
 #include "sparse_records.h"
+#include "layered_private.h"
 
 #include <IceTDevImage.h>
 #include <IceTDevTiming.h>
 
 #define ICETS_NAME(x) x##Classic
+#include "split_body.h"
+
+/* Layered: bytes and fragments of the next k records.  A whole rest of
+ * run comes from the run's fragment total; a part walks the counts
+ * (clamped to that total, so corrupt counts cannot lead past the run the
+ * cursor validated). */
+static void icetLayeredSkip(const IceTSparseCursor *c, IceTSizeType k,
+                            IceTSizeType *bytes, IceTSizeType *frags)
+{
+    IceTSizeType i, f = 0, b = 0;
+    if (k == c->active_left) {
+        *bytes = k*ICET_LAYER_COUNT_BYTES + c->frags_left*c->unit;
+        *frags = c->frags_left;
+        return;
+    }
+    for (i = 0; i < k; i++) {
+        IceTSizeType n = icetLoadLayerCount(c->pos + b);
+        if (n > c->frags_left - f) n = c->frags_left - f;
+        f += n;
+        b += ICET_LAYER_COUNT_BYTES + n*c->unit;
+    }
+    *bytes = b;
+    *frags = f;
+}
+
+#define ICETS_NAME(x) x##Layered
+#define ICETS_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETS_READ_RUN_EXTRA(p, c) \
+    ((c)->frags_left = (IceTSizeType)icetLoadU32(p))
+#define ICETS_WRITE_RUN_EXTRA(p, w) icetStoreU32((p), (IceTUInt)(w)->frags)
+#define ICETS_SECTION_BYTES(c, active)                                       \
+    ((active) == 0 ? (IceTInt64)0                                            \
+     : (IceTInt64)(active)*ICET_LAYER_COUNT_BYTES                            \
+       + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
+#define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
+    icetLayeredSkip((c), (k), &(bytes), &(frags))
 #include "split_body.h"
 
 /* ---- Helpers ------------------------------------------------------------ */
@@ -25,6 +62,7 @@ typedef struct {
     IceTEnum depth_format;
     IceTSizeType width, height;
     IceTSizeType used_bytes;
+    IceTBoolean layered;
 } IceTSparseInput;
 
 /* Captures what the walk needs before an in-place output rewrites the
@@ -40,8 +78,62 @@ static void icetSparseInputInit(IceTSparseInput *in, const IceTSparseImage image
     in->num_pixels = in->width*in->height;
     in->color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
     in->depth_format = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
-    in->record_bytes = icetSparseRecordBytes(in->color_format,
-                                             in->depth_format);
+    in->layered = icetSparseImageHeaderIsLayered(header);
+    in->record_bytes = in->layered
+        ? icetLayeredFragmentBytes(in->color_format)
+        : icetSparseRecordBytes(in->color_format, in->depth_format);
+}
+
+/* The classic or layered walk, chosen once per call. */
+static void icetInputCursor(const IceTSparseInput *in, IceTSparseCursor *c)
+{
+    if (in->layered) {
+        CursorInitLayered(c, in->runs, in->end, in->num_pixels,
+                          in->record_bytes);
+    } else {
+        CursorInitClassic(c, in->runs, in->end, in->num_pixels,
+                          in->record_bytes);
+    }
+}
+static IceTBoolean icetCursorSkip(IceTBoolean layered, IceTSparseCursor *c,
+                                  IceTSizeType n)
+{
+    return layered ? SkipLayered(c, n) : SkipClassic(c, n);
+}
+static IceTBoolean icetCursorCopy(IceTBoolean layered, IceTSparseCursor *c,
+                                  IceTSizeType n, IceTSparseWriter *w)
+{
+    return layered ? CopyLayered(c, n, w) : CopyClassic(c, n, w);
+}
+
+static IceTBoolean icetInputUsable(const IceTSparseImage image,
+                                   const char *who)
+{
+    if (icetSparseImageIsLayered(image)) {
+        return icetSparseLayeredImageUsable(image, who);
+    }
+    return icetSparseImageUsable(image, who);
+}
+
+/* Output of the input's kind (layered or not), width x height. */
+static IceTBoolean icetPrepareLike(const IceTSparseInput *in,
+                                   IceTSparseImage out,
+                                   IceTSizeType width,
+                                   IceTSizeType height,
+                                   const char *who)
+{
+    if (in->layered != icetSparseImageIsLayered(out)) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: layered and classic sparse"
+                       " images mixed.", who);
+        return ICET_FALSE;
+    }
+    if (in->layered) {
+        return icetSparseLayeredPrepareOutput(out, in->color_format, width,
+                                              height, who);
+    }
+    return icetSparseImagePrepareOutput(out, in->color_format,
+                                        in->depth_format, width, height,
+                                        who);
 }
 
 static void icetSparseCorrupt(const char *who)
@@ -51,19 +143,26 @@ static void icetSparseCorrupt(const char *who)
 
 /* Appends the n pixels at the cursor to an output that was prepared for
  * them; on corrupt input the output is left empty. */
-static IceTBoolean icetSparseCopyRange(IceTSparseCursor *cursor,
+static IceTBoolean icetSparseCopyRange(IceTBoolean layered,
+                                       IceTSparseCursor *cursor,
                                        IceTSizeType n,
                                        IceTSparseImage out,
                                        const char *who)
 {
     IceTSparseWriter writer;
-    WriterBeginClassic(&writer, icetSparseImageRuns(out));
-    if (!CopyClassic(cursor, n, &writer)) {
+    IceTByte *end;
+    if (layered) {
+        WriterBeginLayered(&writer, icetSparseImageRuns(out));
+    } else {
+        WriterBeginClassic(&writer, icetSparseImageRuns(out));
+    }
+    if (!icetCursorCopy(layered, cursor, n, &writer)) {
         icetSparseCorrupt(who);
         icetSparseImageMakeEmpty(out);
         return ICET_FALSE;
     }
-    icetSparseImageSetUsedBytes(out, WriterEndClassic(&writer));
+    end = layered ? WriterEndLayered(&writer) : WriterEndClassic(&writer);
+    icetSparseImageSetUsedBytes(out, end);
     return ICET_TRUE;
 }
 
@@ -79,8 +178,8 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
     IceTSparseInput in;
     IceTSparseCursor cursor;
 
-    if (!icetSparseImageUsable(in_image, who)
-        || !icetSparseImageUsable(out_image, who)) {
+    if (!icetInputUsable(in_image, who)
+        || !icetInputUsable(out_image, who)) {
         return;
     }
     icetSparseInputInit(&in, in_image);
@@ -97,15 +196,13 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
     if (in_offset == 0 && num_pixels == in.num_pixels) {
         /* The whole image: its bytes are already the answer. */
         if (icetSparseImageEqual(in_image, out_image)) return;
-        if ((IceTInt64)in.used_bytes
+        if (!in.layered && (IceTInt64)in.used_bytes
                 > icetSparseBoundBytes(in.record_bytes, in.num_pixels)) {
             icetSparseCorrupt(who);
             icetSparseImageMakeEmpty(out_image);
             return;
         }
-        if (!icetSparseImagePrepareOutput(out_image, in.color_format,
-                                          in.depth_format, in.width,
-                                          in.height, who)) {
+        if (!icetPrepareLike(&in, out_image, in.width, in.height, who)) {
             icetSparseImageMakeEmpty(out_image);
             return;
         }
@@ -117,19 +214,17 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
         return;
     }
 
-    if (!icetSparseImagePrepareOutput(out_image, in.color_format,
-                                      in.depth_format, num_pixels, 1, who)) {
+    if (!icetPrepareLike(&in, out_image, num_pixels, 1, who)) {
         icetSparseImageMakeEmpty(out_image);
         return;
     }
-    CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
-                      in.record_bytes);
-    if (!SkipClassic(&cursor, in_offset)) {
+    icetInputCursor(&in, &cursor);
+    if (!icetCursorSkip(in.layered, &cursor, in_offset)) {
         icetSparseCorrupt(who);
         icetSparseImageMakeEmpty(out_image);
         return;
     }
-    icetSparseCopyRange(&cursor, num_pixels, out_image, who);
+    icetSparseCopyRange(in.layered, &cursor, num_pixels, out_image, who);
 }
 
 /* ---- Split -------------------------------------------------------------- */
@@ -174,14 +269,14 @@ icetSparseImageSplit(const IceTSparseImage in_image,
         return;
     }
     if (out_images == NULL || offsets == NULL
-        || !icetSparseImageUsable(in_image, who)) {
+        || !icetInputUsable(in_image, who)) {
         if (out_images == NULL || offsets == NULL) {
             icetRaiseError(ICET_INVALID_VALUE, "%s: no output arrays.", who);
         }
         return;
     }
     for (i = 0; i < num_partitions; i++) {
-        if (!icetSparseImageUsable(out_images[i], who)) return;
+        if (!icetInputUsable(out_images[i], who)) return;
         if (i > 0 && icetSparseImageEqual(out_images[i], in_image)) {
             icetRaiseError(ICET_INVALID_VALUE,
                            "%s: only the first output may be the input.",
@@ -198,8 +293,7 @@ icetSparseImageSplit(const IceTSparseImage in_image,
     per_sub_part = in.num_pixels/eventual_num_partitions;
     remainder = in.num_pixels%eventual_num_partitions;
 
-    CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
-                      in.record_bytes);
+    icetInputCursor(&in, &cursor);
     start = 0;
     for (i = 0; i < num_partitions; i++) {
         IceTSizeType extra = remainder < sub_parts ? remainder : sub_parts;
@@ -211,18 +305,17 @@ icetSparseImageSplit(const IceTSparseImage in_image,
         }
         if (i == 0 && in_place) {
             /* Written last, over its own input: skip it for now. */
-            if (!SkipClassic(&cursor, size)) {
+            if (!icetCursorSkip(in.layered, &cursor, size)) {
                 icetSparseCorrupt(who);
                 return;
             }
         } else {
-            if (!icetSparseImagePrepareOutput(out_images[i], in.color_format,
-                                              in.depth_format, size, 1,
-                                              who)) {
+            if (!icetPrepareLike(&in, out_images[i], size, 1, who)) {
                 icetSparseImageMakeEmpty(out_images[i]);
                 return;
             }
-            if (!icetSparseCopyRange(&cursor, size, out_images[i], who)) {
+            if (!icetSparseCopyRange(in.layered, &cursor, size,
+                                     out_images[i], who)) {
                 return;
             }
         }
@@ -230,12 +323,10 @@ icetSparseImageSplit(const IceTSparseImage in_image,
     }
 
     if (in_place) {
-        CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
-                          in.record_bytes);
-        if (icetSparseImagePrepareOutput(out_images[0], in.color_format,
-                                         in.depth_format, first_size, 1,
-                                         who)) {
-            icetSparseCopyRange(&cursor, first_size, out_images[0], who);
+        icetInputCursor(&in, &cursor);
+        if (icetPrepareLike(&in, out_images[0], first_size, 1, who)) {
+            icetSparseCopyRange(in.layered, &cursor, first_size,
+                                out_images[0], who);
         }
     }
 }
@@ -289,12 +380,14 @@ typedef struct {
     const IceTByte *pos;
     IceTSizeType inactive_left;
     IceTSizeType active_left;
+    IceTSizeType frags_left;    /* layered only */
 } IceTInterlaceMark;
 /* The documented scratch size is sizeof(void *) + 2*sizeof(IceTSizeType) a
- * block; a mark must fit in it (this fails to compile otherwise). */
-typedef char icet_interlace_mark_fits[
-    sizeof(IceTInterlaceMark)
-        <= sizeof(void *) + 2*sizeof(IceTSizeType) ? 1 : -1];
+ * block; a layered mark also keeps the fragments left, so the scratch is
+ * the larger of the two. */
+#define ICET_INTERLACE_MARK_BYTES                                            \
+    (sizeof(IceTInterlaceMark) > sizeof(void *) + 2*sizeof(IceTSizeType)     \
+     ? sizeof(IceTInterlaceMark) : sizeof(void *) + 2*sizeof(IceTSizeType))
 
 void
 icetSparseImageInterlace(const IceTSparseImage in_image,
@@ -316,8 +409,8 @@ icetSparseImageInterlace(const IceTSparseImage in_image,
                                   out_image);
         return;
     }
-    if (!icetSparseImageUsable(in_image, who)
-        || !icetSparseImageUsable(out_image, who)) {
+    if (!icetInputUsable(in_image, who)
+        || !icetInputUsable(out_image, who)) {
         return;
     }
     if (icetSparseImageEqual(out_image, in_image)) {
@@ -325,24 +418,20 @@ icetSparseImageInterlace(const IceTSparseImage in_image,
                        "%s: input and output must differ.", who);
         return;
     }
-    if ((IceTInt64)e*(IceTInt64)(sizeof(void *) + 2*sizeof(IceTSizeType))
-            > 0x7FFFFFFF) {
+    if ((IceTInt64)e*(IceTInt64)ICET_INTERLACE_MARK_BYTES > 0x7FFFFFFF) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: %d parts are too many.", who,
                        (int)e);
         return;
     }
     icetSparseInputInit(&in, in_image);
-    if (!icetSparseImagePrepareOutput(out_image, in.color_format,
-                                      in.depth_format, in.width, in.height,
-                                      who)) {
+    if (!icetPrepareLike(&in, out_image, in.width, in.height, who)) {
         icetSparseImageMakeEmpty(out_image);
         return;
     }
     /* The scratch holds one mark per block; the state buffer is sized as
      * documented (pointer + 2 sizes each) and marks are no larger. */
     marks = (IceTInterlaceMark *)icetGetStateBuffer(
-        scratch_state_buffer,
-        e*(IceTSizeType)(sizeof(void *) + 2*sizeof(IceTSizeType)));
+        scratch_state_buffer, e*(IceTSizeType)ICET_INTERLACE_MARK_BYTES);
     if (marks == NULL) {
         icetSparseImageMakeEmpty(out_image);
         return;
@@ -350,14 +439,14 @@ icetSparseImageInterlace(const IceTSparseImage in_image,
 
     icetTimingInterlaceBegin();
     /* Pass 1: find where every original block starts. */
-    CursorInitClassic(&cursor, in.runs, in.end, in.num_pixels,
-                      in.record_bytes);
+    icetInputCursor(&in, &cursor);
     for (o = 0; o < e; o++) {
         marks[o].pos = cursor.pos;
         marks[o].inactive_left = cursor.inactive_left;
         marks[o].active_left = cursor.active_left;
-        if (!SkipClassic(&cursor, icetInterlaceBlockSize(o, e,
-                                                         in.num_pixels))) {
+        marks[o].frags_left = cursor.frags_left;
+        if (!icetCursorSkip(in.layered, &cursor,
+                            icetInterlaceBlockSize(o, e, in.num_pixels))) {
             icetSparseCorrupt(who);
             icetSparseImageMakeEmpty(out_image);
             icetTimingInterlaceEnd();
@@ -366,22 +455,142 @@ icetSparseImageInterlace(const IceTSparseImage in_image,
     }
     /* Pass 2: append the blocks in interlaced order.  Pass 1 validated
      * every run these copies will read. */
-    WriterBeginClassic(&writer, icetSparseImageRuns(out_image));
+    if (in.layered) {
+        WriterBeginLayered(&writer, icetSparseImageRuns(out_image));
+    } else {
+        WriterBeginClassic(&writer, icetSparseImageRuns(out_image));
+    }
     for (k = 0; k < e; k++) {
         o = icetInterlaceIndex(k, e);
-        CursorInitClassic(&cursor, marks[o].pos, in.end, in.num_pixels,
-                          in.record_bytes);
+        icetInputCursor(&in, &cursor);
+        cursor.pos = marks[o].pos;
         cursor.inactive_left = marks[o].inactive_left;
         cursor.active_left = marks[o].active_left;
-        if (!CopyClassic(&cursor, icetInterlaceBlockSize(o, e,
-                                                         in.num_pixels),
-                         &writer)) {
+        cursor.frags_left = marks[o].frags_left;
+        if (!icetCursorCopy(in.layered, &cursor,
+                            icetInterlaceBlockSize(o, e, in.num_pixels),
+                            &writer)) {
             icetSparseCorrupt(who);
             icetSparseImageMakeEmpty(out_image);
             icetTimingInterlaceEnd();
             return;
         }
     }
-    icetSparseImageSetUsedBytes(out_image, WriterEndClassic(&writer));
+    icetSparseImageSetUsedBytes(out_image, in.layered
+                                ? WriterEndLayered(&writer)
+                                : WriterEndClassic(&writer));
     icetTimingInterlaceEnd();
+}
+
+/* ---- Self-sizing variants ------------------------------------------------
+ *
+ * A layered image has no size bound by pixel count, so these size their
+ * outputs from the input's used bytes: a range of pixels needs at most the
+ * input's runs plus the headers of the runs cut at its two ends, and an
+ * interlaced image at most one header more per block. */
+
+/* A sparse image of the input's kind and formats, width x height, in
+ * bytes bytes at buffer (which the caller sized). */
+static IceTSparseImage icetSparseLike(const IceTSparseInput *in,
+                                      IceTVoid *buffer,
+                                      IceTSizeType width,
+                                      IceTSizeType height)
+{
+    IceTSparseImage image;
+    if (in->layered) {
+        image = icetSparseLayeredImageAssignBuffer(buffer, width, height);
+    } else {
+        image = icetSparseImageAssignBuffer(buffer, width, height);
+    }
+    if (!icetSparseImageIsNull(image)) {
+        IceTInt *header = icetSparseImageHeader(image);
+        header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)in->color_format;
+        header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)in->depth_format;
+    }
+    return image;
+}
+
+/* Bytes for a copy of part of the input with `extra_runs` more headers,
+ * never less than a classic buffer for `pixels` would get. */
+static IceTSizeType icetAllocBytes(const IceTSparseInput *in,
+                                   IceTSizeType pixels,
+                                   IceTInt64 extra_runs)
+{
+    IceTInt64 bytes = (IceTInt64)in->used_bytes
+        + extra_runs*ICET_LAYERED_RUN_HEADER_BYTES;
+    if (!in->layered) {
+        IceTInt64 classic = icetSparseBoundBytes(in->record_bytes, pixels);
+        if (classic > bytes) bytes = classic;
+    }
+    bytes = (bytes + 7) & ~(IceTInt64)7;
+    return bytes > 0x7FFFFFFF ? -1 : (IceTSizeType)bytes;
+}
+
+void
+icetSparseImageSplitAlloc(const IceTSparseImage in_image,
+                          IceTSizeType in_image_offset,
+                          IceTInt num_partitions,
+                          IceTInt eventual_num_partitions,
+                          IceTEnum out_buffer_pname,
+                          IceTSparseImage *out_images,
+                          IceTSizeType *offsets)
+{
+    static const char who[] = "icetSparseImageSplitAlloc";
+    IceTSparseInput in;
+    IceTSizeType part_pixels, slot;
+    IceTByte *slots;
+    IceTInt i;
+    if (out_images == NULL || offsets == NULL || num_partitions < 2) {
+        /* The checks and their errors are the plain split's. */
+        icetSparseImageSplit(in_image, in_image_offset, num_partitions,
+                             eventual_num_partitions, out_images, offsets);
+        return;
+    }
+    if (!icetInputUsable(in_image, who)) return;
+    icetSparseInputInit(&in, in_image);
+    part_pixels = icetSparseImageSplitPartitionNumPixels(
+        in.num_pixels, num_partitions, eventual_num_partitions);
+    slot = icetAllocBytes(&in, part_pixels, 2);
+    if (slot < 0 || slot > 0x7FFFFFFF/num_partitions) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: %d parts of a %d-byte image"
+                       " do not fit a buffer.", who, (int)num_partitions,
+                       (int)in.used_bytes);
+        return;
+    }
+    slots = (IceTByte *)icetGetStateBuffer(out_buffer_pname,
+                                           slot*num_partitions);
+    if (slots == NULL) return;
+    for (i = 0; i < num_partitions; i++) {
+        out_images[i] = icetSparseLike(&in, slots + (size_t)i*slot,
+                                       part_pixels, 1);
+    }
+    icetSparseImageSplit(in_image, in_image_offset, num_partitions,
+                         eventual_num_partitions, out_images, offsets);
+}
+
+IceTSparseImage
+icetSparseImageInterlaceAlloc(const IceTSparseImage in_image,
+                              IceTInt eventual_num_partitions,
+                              IceTEnum scratch_state_buffer,
+                              IceTEnum out_buffer_pname)
+{
+    static const char who[] = "icetSparseImageInterlaceAlloc";
+    IceTSparseInput in;
+    IceTSizeType bytes;
+    IceTSparseImage out;
+    if (!icetInputUsable(in_image, who)) return icetSparseImageNull();
+    icetSparseInputInit(&in, in_image);
+    bytes = icetAllocBytes(&in, in.num_pixels,
+                           (IceTInt64)(eventual_num_partitions > 1
+                                       ? eventual_num_partitions : 1) + 1);
+    if (bytes < 0) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: image too large.", who);
+        return icetSparseImageNull();
+    }
+    out = icetSparseLike(&in, icetGetStateBuffer(out_buffer_pname, bytes),
+                         in.width, in.height);
+    if (icetSparseImageIsNull(out)) return out;
+    icetSparseImageInterlace(in_image, eventual_num_partitions,
+                             scratch_state_buffer, out);
+    return out;
 }

@@ -196,13 +196,21 @@ icetGetCompressedTileImage(IceTInt tile)
     IceTSparseImage sparse;
     IceTImage source;
     IceTInt source_viewport[4], target_viewport[4];
+    IceTSizeType layers;
 
     if (!get_tile_info(tile, &info, "icetGetCompressedTileImage")) {
         return icetSparseImageNull();
     }
-    sparse = icetGetStateBufferSparseImage(ICET_SPARSE_TILE_BUFFER,
-                                           info.viewport[2],
-                                           info.viewport[3]);
+    layers = icetFrameLayeredSparseLayers();
+    if (layers >= 0) {
+        sparse = icetGetStateBufferSparseLayeredImage(
+            ICET_SPARSE_TILE_BUFFER, info.viewport[2], info.viewport[3],
+            (IceTLayerCount)layers);
+    } else {
+        sparse = icetGetStateBufferSparseImage(ICET_SPARSE_TILE_BUFFER,
+                                               info.viewport[2],
+                                               info.viewport[3]);
+    }
     if (icetSparseImageIsNull(sparse)) return sparse;
     source = tile_source(&info, source_viewport);
     if (icetImageIsNull(source)) return sparse;  /* stays cleared */

@@ -46,6 +46,15 @@ typedef struct IceTCommRequestStruct {
 } *IceTCommRequest;
 #define ICET_COMM_REQUEST_NULL ((IceTCommRequest)NULL)
 
+/* What a probe learns of a message that has arrived: sender, tag and
+ * element count (layered extension; the communicator struct below is
+ * unchanged, see icetCommProbe in IceTDevCommunication.h). */
+typedef struct {
+    int src;
+    int tag;
+    int count;
+} IceTCommRecvInfo;
+
 /* The communicator: a table of operations and the implementation's data.
  * The member order is upstream's, so communicators written for IceT 2.2
  * (VTK, ParaView) work unchanged.  Counts are in elements of `datatype`. */
@@ -276,6 +285,9 @@ typedef void (*IceTDrawCallbackType)(const IceTDouble *projection_matrix,
 #define ICET_COLLECT_TIME                             ((IceTEnum)0x00C8)
 #define ICET_TOTAL_DRAW_TIME                          ((IceTEnum)0x00C9)
 #define ICET_BYTES_SENT                               ((IceTEnum)0x00CA)
+/* Layered extension: seconds spent merging fragment lists (blending them
+ * at the end counts as ICET_BLEND_TIME). */
+#define ICET_LAYER_MERGE_TIME                         ((IceTEnum)0x00CB)
 #define ICET_DRAW_START_TIME                          ((IceTEnum)0x00D0)
 #define ICET_DRAW_TIME_ID                             ((IceTEnum)0x00D1)
 #define ICET_SUBFUNC_START_TIME                       ((IceTEnum)0x00D2)
@@ -505,6 +517,29 @@ ICET_EXPORT IceTImage icetCompositeImage(const IceTVoid *color_buffer,
                                          const IceTDouble *projection_matrix,
                                          const IceTDouble *modelview_matrix,
                                          const IceTFloat *background_color);
+/* Collective.  Composites layered images (doc/layered.md): every pixel of
+ * the global viewport has num_layers fragments, pixel p's layer l at
+ * element p*num_layers + l of both buffers, active fragments (alpha != 0)
+ * first and front to back.  num_layers may differ per rank; 0 with NULL
+ * buffers contributes nothing.  The display rank gets every fragment
+ * blended back to front over background_color. */
+ICET_EXPORT IceTImage icetCompositeLayeredImage(
+                                        const IceTVoid *color_buffer,
+                                        const IceTVoid *depth_buffer,
+                                        IceTInt num_layers,
+                                        const IceTInt *valid_pixels_viewport,
+                                        const IceTDouble *projection_matrix,
+                                        const IceTDouble *modelview_matrix,
+                                        const IceTFloat *background_color);
+/* The published fork's name for the same call. */
+ICET_EXPORT IceTImage icetCompositeImageLayered(
+                                        const IceTVoid *color_buffer,
+                                        const IceTVoid *depth_buffer,
+                                        IceTInt num_layers,
+                                        const IceTInt *valid_pixels_viewport,
+                                        const IceTDouble *projection_matrix,
+                                        const IceTDouble *modelview_matrix,
+                                        const IceTFloat *background_color);
 
 #ifdef __cplusplus
 }

@@ -179,6 +179,34 @@ ICET_EXPORT void *icetCommSendrecvSized(const void *sendbuf,
                                         IceTSizeType max_bytes,
                                         IceTSizeType *recv_bytes);
 
+/* The layered fork's calls, mapped onto the sized messages above (the
+ * communicator struct keeps upstream's layout, so there are no Probe /
+ * RecvAlloc / SendrecvAlloc members to call).
+ *
+ * icetCommProbe blocks until a message from src with tag is ready and
+ * reports src, tag and its element count in datatype units; it needs a
+ * communicator that registered a probe (else ICET_INVALID_OPERATION and
+ * count -1).  icetCommRecvAlloc receives a sized message (icetCommSendSized
+ * or icetCommSendrecvAlloc on the other side) into state buffer
+ * buf_pname, grown to fit; icetCommSendrecvAlloc sends sendcount elements
+ * as a sized message and receives one like icetCommRecvAlloc.  Both
+ * return NULL after an error. */
+void icetCommProbe(IceTEnum datatype, int src, int tag,
+                   IceTCommRecvInfo *status);
+ICET_EXPORT void *icetCommRecvAlloc(IceTEnum buf_pname,
+                                    IceTEnum datatype,
+                                    int src,
+                                    int tag);
+ICET_EXPORT void *icetCommSendrecvAlloc(const void *sendbuf,
+                                        IceTSizeType sendcount,
+                                        IceTEnum sendtype,
+                                        int dest,
+                                        int sendtag,
+                                        IceTEnum recvbuf_pname,
+                                        IceTEnum recvtype,
+                                        int src,
+                                        int recvtag);
+
 #ifdef __cplusplus
 }
 #endif

@@ -288,6 +288,85 @@ ICET_EXPORT void icetImageCorrectBackground(IceTImage image);
 /* Clears to ICET_TRUE_BACKGROUND_COLOR. */
 ICET_EXPORT void icetClearImageTrueBackground(IceTImage image);
 
+/* ---- Layered images (semantics.md section 11; doc/layered.md) ----------
+ * A layered image holds num_layers fragments per pixel (premultiplied
+ * colour and depth); its sparse form stores per pixel the count of active
+ * fragments.  The non-Alloc operations on sparse layered images write into
+ * buffers the caller sized with icetSparseLayeredImageBufferSize* for at
+ * least the input's layer count; the *Alloc ones size state buffers
+ * themselves. */
+ICET_EXPORT IceTSizeType icetLayeredImageBufferSize(
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers);
+ICET_EXPORT IceTSizeType icetLayeredImageBufferSizeType(
+                                                IceTEnum color_format,
+                                                IceTEnum depth_format,
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers);
+ICET_EXPORT IceTImage icetGetStatePointerLayeredImage(
+                                                IceTEnum pname,
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers,
+                                                const IceTVoid *color_buffer,
+                                                const IceTVoid *depth_buffer);
+ICET_EXPORT IceTSizeType icetLayeredImagePointerBufferSize(void);
+ICET_EXPORT IceTImage icetLayeredImagePointerAssignBuffer(
+                                                IceTVoid *buffer,
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers,
+                                                const IceTVoid *color_buffer,
+                                                const IceTVoid *deoth_buffer);
+ICET_EXPORT IceTBoolean icetImageIsLayered(const IceTImage image);
+ICET_EXPORT void icetImageSwap(IceTImage *image1, IceTImage *image2);
+
+ICET_EXPORT IceTSizeType icetSparseLayeredImageBufferSize(
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers);
+ICET_EXPORT IceTSizeType icetSparseLayeredImageBufferSizeType(
+                                                IceTEnum color_format,
+                                                IceTEnum depth_format,
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers);
+ICET_EXPORT IceTSparseImage icetGetStateBufferSparseLayeredImage(
+                                                IceTEnum pname,
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTLayerCount num_layers);
+ICET_EXPORT IceTSparseImage icetSparseLayeredImageAssignBuffer(
+                                                IceTVoid *buffer,
+                                                IceTSizeType width,
+                                                IceTSizeType height);
+ICET_EXPORT IceTBoolean icetSparseImageIsLayered(
+                                                const IceTSparseImage image);
+ICET_EXPORT void icetSparseImageSwap(IceTSparseImage *image1,
+                                     IceTSparseImage *image2);
+/* As icetSparseImageSplit / Interlace / icetCompressedCompressedComposite,
+ * classic or layered, with outputs in state buffers sized from the
+ * inputs' used bytes; the results cannot be resized (capacity 0). */
+ICET_EXPORT void icetSparseImageSplitAlloc(
+                                        const IceTSparseImage in_image,
+                                        IceTSizeType in_image_offset,
+                                        IceTInt num_partitions,
+                                        IceTInt eventual_num_partitions,
+                                        IceTEnum out_buffer_pname,
+                                        IceTSparseImage *out_images,
+                                        IceTSizeType *offsets);
+ICET_EXPORT IceTSparseImage icetSparseImageInterlaceAlloc(
+                                        const IceTSparseImage in_image,
+                                        IceTInt eventual_num_partitions,
+                                        IceTEnum scratch_state_buffer,
+                                        IceTEnum out_buffer_pname);
+ICET_EXPORT IceTSparseImage icetCompressedCompressedCompositeAlloc(
+                                        const IceTSparseImage front_image,
+                                        const IceTSparseImage back_image,
+                                        IceTEnum dest_buffer_pname);
+
 #ifdef __cplusplus
 }
 #endif

@@ -67,6 +67,13 @@ ICET_STRATEGY_EXPORT void icetInvokeSingleImageStrategy(
                                                 IceTSparseImage *result_image,
                                                 IceTSizeType *piece_offset);
 
+/* Layered images (doc/layered.md): whether a strategy composites them.
+ * An undefined strategy raises ICET_INVALID_ENUM and gives FALSE. */
+ICET_STRATEGY_EXPORT IceTBoolean icetStrategySupportsLayeredImages(
+                                                IceTEnum strategy);
+ICET_STRATEGY_EXPORT IceTBoolean icetSingleImageStrategySupportsLayeredImages(
+                                                IceTEnum strategy);
+
 #ifdef __cplusplus
 }
 #endif

@@ -31,6 +31,9 @@ ICET_EXPORT void icetTimingBlendBegin(void);
 ICET_EXPORT void icetTimingBlendEnd(void);
 ICET_EXPORT void icetTimingCollectBegin(void);
 ICET_EXPORT void icetTimingCollectEnd(void);
+/* Merging fragment lists of layered images (ICET_LAYER_MERGE_TIME). */
+ICET_EXPORT void icetTimingLayerMergeBegin(void);
+ICET_EXPORT void icetTimingLayerMergeEnd(void);
 ICET_EXPORT void icetTimingDrawFrameBegin(void);
 ICET_EXPORT void icetTimingDrawFrameEnd(void);
 

@@ -30,12 +30,31 @@ void icetChainInit(IceTCompositeChain *chain,
     chain->image = start;
 }
 
+/* Layered images (doc/layered.md) go through the same steps; only their
+ * buffers are sized from the images themselves (a layer count is not
+ * known in advance) and their receives are not bounded. */
+static IceTBoolean layered_invocation = ICET_FALSE;
+
+void icetStrategySetLayered(IceTBoolean layered)
+{
+    layered_invocation = layered;
+}
+
 static void chainComposite(IceTCompositeChain *chain,
                            IceTSparseImage front,
                            IceTSparseImage back)
 {
     int next = (chain->last == 0) ? 1 : 0;
-    IceTSparseImage dest = icetGetStateBufferSparseImage(
+    IceTSparseImage dest;
+    if (icetSparseImageIsLayered(front) || icetSparseImageIsLayered(back)) {
+        dest = icetCompressedCompressedCompositeAlloc(front, back,
+                                                      chain->pnames[next]);
+        if (icetSparseImageIsNull(dest)) return;
+        chain->last = next;
+        chain->image = dest;
+        return;
+    }
+    dest = icetGetStateBufferSparseImage(
         chain->pnames[next],
         icetSparseImageGetWidth(front),
         icetSparseImageGetHeight(front));
@@ -67,6 +86,26 @@ void icetStrategySendImage(IceTSparseImage image, int rank, int tag)
 
 /* Turns received bytes into an image with like's dimensions, or a cleared
  * one (after an error) if they are not such an image. */
+/* Bound of a received image of like's size: layered images have none. */
+static IceTSizeType receiveBound(IceTSparseImage like)
+{
+    if (icetSparseImageIsLayered(like)) return 0x7FFFFFFF;
+    return icetSparseImageBufferSize(icetSparseImageGetWidth(like),
+                                     icetSparseImageGetHeight(like));
+}
+
+/* A cleared image of like's size and kind in pname. */
+static IceTSparseImage icetStrategyClearedImageIn(IceTEnum pname,
+                                                  IceTSparseImage like)
+{
+    IceTSizeType width = icetSparseImageGetWidth(like);
+    IceTSizeType height = icetSparseImageGetHeight(like);
+    if (icetSparseImageIsLayered(like)) {
+        return icetGetStateBufferSparseLayeredImage(pname, width, height, 0);
+    }
+    return icetGetStateBufferSparseImage(pname, width, height);
+}
+
 static IceTSparseImage unpackReceived(IceTEnum pname,
                                       IceTVoid *buffer,
                                       IceTSizeType num_bytes,
@@ -82,7 +121,7 @@ static IceTSparseImage unpackReceived(IceTEnum pname,
     }
     if (icetSparseImageIsNull(image)) {
         /* Unpackage or the receive already raised the error. */
-        return icetGetStateBufferSparseImage(pname, width, height);
+        return icetStrategyClearedImageIn(pname, like);
     }
     if (   icetSparseImageGetWidth(image) != width
         || icetSparseImageGetHeight(image) != height
@@ -94,7 +133,14 @@ static IceTSparseImage unpackReceived(IceTEnum pname,
                        (int)icetSparseImageGetWidth(image),
                        (int)icetSparseImageGetHeight(image),
                        (int)width, (int)height);
-        return icetGetStateBufferSparseImage(pname, width, height);
+        return icetStrategyClearedImageIn(pname, like);
+    }
+    if (icetSparseImageIsLayered(image) != icetSparseImageIsLayered(like)) {
+        icetRaiseError(ICET_INVALID_VALUE, "Image from rank %d is%s layered,"
+                       " this rank's is%s.", rank,
+                       icetSparseImageIsLayered(image) ? "" : " not",
+                       icetSparseImageIsLayered(like) ? "" : " not");
+        return icetStrategyClearedImageIn(pname, like);
     }
     return image;
 }
@@ -104,8 +150,7 @@ IceTSparseImage icetStrategyRecvImage(IceTEnum pname,
                                       int rank,
                                       int tag)
 {
-    IceTSizeType max_bytes = icetSparseImageBufferSize(
-        icetSparseImageGetWidth(like), icetSparseImageGetHeight(like));
+    IceTSizeType max_bytes = receiveBound(like);
     IceTSizeType num_bytes = 0;
     IceTVoid *buffer = icetCommRecvSized(pname, rank, tag,
                                          max_bytes, &num_bytes);
@@ -121,8 +166,7 @@ IceTSparseImage icetStrategySendRecvImage(IceTSparseImage send_image,
 {
     IceTVoid *send_buffer;
     IceTSizeType send_size;
-    IceTSizeType max_bytes = icetSparseImageBufferSize(
-        icetSparseImageGetWidth(like), icetSparseImageGetHeight(like));
+    IceTSizeType max_bytes = receiveBound(like);
     IceTSizeType num_bytes = 0;
     IceTVoid *buffer;
 
@@ -156,6 +200,11 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
         (*parts)[0] = image;
         (*offsets)[0] = offset;
         return ICET_TRUE;
+    }
+    if (icetSparseImageIsLayered(image)) {
+        icetSparseImageSplitAlloc(image, offset, num_parts, eventual_parts,
+                                  ICET_SI_PARTS_BUF, *parts, *offsets);
+        return icetSparseImageIsNull((*parts)[0]) ? ICET_FALSE : ICET_TRUE;
     }
 
     /* All parts in one buffer: their count has no bound (radix-k may use
@@ -243,12 +292,16 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
 
 IceTSparseImage icetStrategyEmptyPiece(void)
 {
-    return icetGetStateBufferSparseImage(ICET_SI_EMPTY_BUF, 0, 0);
+    return icetStrategyClearedImage(0, 0);
 }
 
 IceTSparseImage icetStrategyClearedImage(IceTSizeType width,
                                          IceTSizeType height)
 {
+    if (layered_invocation) {
+        return icetGetStateBufferSparseLayeredImage(ICET_SI_EMPTY_BUF, width,
+                                                    height, 0);
+    }
     return icetGetStateBufferSparseImage(ICET_SI_EMPTY_BUF, width, height);
 }
 
@@ -260,6 +313,14 @@ IceTSparseImage icetStrategyMaybeInterlace(IceTSparseImage image,
     *interlaced = ICET_FALSE;
     if (eventual_parts < 2 || !icetIsEnabled(ICET_INTERLACE_IMAGES)) {
         return image;
+    }
+    if (icetSparseImageIsLayered(image)) {
+        out = icetSparseImageInterlaceAlloc(image, eventual_parts,
+                                            ICET_SI_INTERLACE_SCRATCH_BUF,
+                                            ICET_SI_INTERLACED_BUF);
+        if (icetSparseImageIsNull(out)) return image;
+        *interlaced = ICET_TRUE;
+        return out;
     }
     out = icetGetStateBufferSparseImage(ICET_SI_INTERLACED_BUF,
                                         icetSparseImageGetWidth(image),
@@ -355,7 +416,9 @@ void icetSingleImageCollect(const IceTInt *compose_group,
                 buffer = icetCommRecvSized(
                     ICET_STRATEGY_COMMON_BUF_0, compose_group[member],
                     ICET_COLLECT_TAG + 1,
-                    icetSparseImageBufferSize(total, 1), NULL);
+                    icetSparseImageIsLayered(piece)
+                        ? 0x7FFFFFFF : icetSparseImageBufferSize(total, 1),
+                    NULL);
             }
             icetTimingCollectEnd();
             if (buffer == NULL) continue;

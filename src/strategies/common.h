@@ -80,6 +80,11 @@ void icetChainAddFront(IceTCompositeChain *chain, IceTSparseImage front);
 /* chain = chain over back. */
 void icetChainAddBack(IceTCompositeChain *chain, IceTSparseImage back);
 
+/* Whether the current single-image invocation composites layered images
+ * (set around each one by icetInvokeSingleImageStrategy): empty and
+ * cleared results are then layered too. */
+void icetStrategySetLayered(IceTBoolean layered);
+
 /* ---- Moving images ---------------------------------------------------- */
 
 /* Sends image to rank; the receiver takes it with icetStrategyRecvImage. */

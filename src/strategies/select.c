@@ -138,11 +138,13 @@ icetInvokeSingleImageStrategy(IceTEnum strategy,
                        "Single image strategy given a null image.");
         return;
     }
+    icetStrategySetLayered(icetSparseImageIsLayered(input_image));
     if (group_size == 0) {
         /* Nobody to composite with: every strategy gives a cleared
          * image, as automatic does. */
         icetAutomaticCompose(compose_group, 0, 0, input_image,
                              result_image, piece_offset);
+        icetStrategySetLayered(ICET_FALSE);
         return;
     }
     if (group_size < 0 || compose_group == NULL
@@ -151,13 +153,18 @@ icetInvokeSingleImageStrategy(IceTEnum strategy,
                        "Bad compose group: %d ranks at %p, destination %d.",
                        (int)group_size, (const void *)compose_group,
                        (int)image_dest);
+        icetStrategySetLayered(ICET_FALSE);
         return;
     }
-    if (!groupValid(compose_group, group_size)) return;
+    if (!groupValid(compose_group, group_size)) {
+        icetStrategySetLayered(ICET_FALSE);
+        return;
+    }
 
     single_image_strategies[index].compose(compose_group, group_size,
                                            image_dest, input_image,
                                            result_image, piece_offset);
+    icetStrategySetLayered(ICET_FALSE);
 }
 
 /* ---- Multi-tile strategies --------------------------------------------- */

@@ -85,6 +85,8 @@ typedef IceTImage (*conf_fn_icetDrawFrame)(const IceTDouble *projection_matrix, 
 static const conf_fn_icetDrawFrame conf_p_icetDrawFrame = icetDrawFrame;
 typedef IceTImage (*conf_fn_icetCompositeImage)(const IceTVoid *color_buffer, const IceTVoid *depth_buffer, const IceTInt *valid_pixels_viewport, const IceTDouble *projection_matrix, const IceTDouble *modelview_matrix, const IceTFloat *background_color);
 static const conf_fn_icetCompositeImage conf_p_icetCompositeImage = icetCompositeImage;
+typedef IceTImage (*conf_fn_icetCompositeImageLayered)(const IceTVoid *color_buffer, const IceTVoid *depth_buffer, IceTInt num_layers, const IceTInt *valid_pixels_viewport, const IceTDouble *projection_matrix, const IceTDouble *modelview_matrix, const IceTFloat *background_color);
+static const conf_fn_icetCompositeImageLayered conf_p_icetCompositeImageLayered = icetCompositeImageLayered;
 typedef void (*conf_fn_icetDiagnostics)(IceTBitField mask);
 static const conf_fn_icetDiagnostics conf_p_icetDiagnostics = icetDiagnostics;
 typedef void (*conf_fn_icetGetDoublev)(IceTEnum pname, IceTDouble *params);
@@ -385,6 +387,7 @@ int conf_header_IceT(void)
             { "icetDrawCallback", (conf_any_fn)conf_p_icetDrawCallback },
             { "icetDrawFrame", (conf_any_fn)conf_p_icetDrawFrame },
             { "icetCompositeImage", (conf_any_fn)conf_p_icetCompositeImage },
+            { "icetCompositeImageLayered", (conf_any_fn)conf_p_icetCompositeImageLayered },
             { "icetDiagnostics", (conf_any_fn)conf_p_icetDiagnostics },
             { "icetGetDoublev", (conf_any_fn)conf_p_icetGetDoublev },
             { "icetGetFloatv", (conf_any_fn)conf_p_icetGetFloatv },

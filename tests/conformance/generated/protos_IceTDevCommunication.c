@@ -13,8 +13,14 @@ typedef void (*conf_fn_icetCommSend)(const void *buf, IceTSizeType count, IceTEn
 static const conf_fn_icetCommSend conf_p_icetCommSend = icetCommSend;
 typedef void (*conf_fn_icetCommRecv)(void *buf, IceTSizeType count, IceTEnum datatype, int src, int tag);
 static const conf_fn_icetCommRecv conf_p_icetCommRecv = icetCommRecv;
+typedef void (*conf_fn_icetCommProbe)(IceTEnum datatype, int src, int tag, IceTCommRecvInfo *status);
+static const conf_fn_icetCommProbe conf_p_icetCommProbe = icetCommProbe;
+typedef void * (*conf_fn_icetCommRecvAlloc)(IceTEnum buf_pname, IceTEnum datatype, int src, int tag);
+static const conf_fn_icetCommRecvAlloc conf_p_icetCommRecvAlloc = icetCommRecvAlloc;
 typedef void (*conf_fn_icetCommSendrecv)(const void *sendbuf, IceTSizeType sendcount, IceTEnum sendtype, int dest, int sendtag, void *recvbuf, IceTSizeType recvcount, IceTEnum recvtype, int src, int recvtag);
 static const conf_fn_icetCommSendrecv conf_p_icetCommSendrecv = icetCommSendrecv;
+typedef void * (*conf_fn_icetCommSendrecvAlloc)(const void *sendbuf, IceTSizeType sendcount, IceTEnum sendtype, int dest, int sendtag, IceTEnum recvbuf_pname, IceTEnum recvtype, int src, int recvtag);
+static const conf_fn_icetCommSendrecvAlloc conf_p_icetCommSendrecvAlloc = icetCommSendrecvAlloc;
 typedef void (*conf_fn_icetCommGather)(const void *sendbuf, IceTSizeType sendcount, IceTEnum datatype, void *recvbuf, int root);
 static const conf_fn_icetCommGather conf_p_icetCommGather = icetCommGather;
 typedef void (*conf_fn_icetCommGatherv)(const void *sendbuf, IceTSizeType sendcount, IceTEnum datatype, void *recvbuf, const IceTSizeType *recvcounts, const IceTSizeType *recvoffsets, int root);
@@ -52,7 +58,10 @@ int conf_header_IceTDevCommunication(void)
             { "icetCommBarrier", (conf_any_fn)conf_p_icetCommBarrier },
             { "icetCommSend", (conf_any_fn)conf_p_icetCommSend },
             { "icetCommRecv", (conf_any_fn)conf_p_icetCommRecv },
+            { "icetCommProbe", (conf_any_fn)conf_p_icetCommProbe },
+            { "icetCommRecvAlloc", (conf_any_fn)conf_p_icetCommRecvAlloc },
             { "icetCommSendrecv", (conf_any_fn)conf_p_icetCommSendrecv },
+            { "icetCommSendrecvAlloc", (conf_any_fn)conf_p_icetCommSendrecvAlloc },
             { "icetCommGather", (conf_any_fn)conf_p_icetCommGather },
             { "icetCommGatherv", (conf_any_fn)conf_p_icetCommGatherv },
             { "icetCommAllgather", (conf_any_fn)conf_p_icetCommAllgather },

@@ -29,6 +29,10 @@ typedef IceTSizeType (*conf_fn_icetImageBufferSize)(IceTSizeType width, IceTSize
 static const conf_fn_icetImageBufferSize conf_p_icetImageBufferSize = icetImageBufferSize;
 typedef IceTSizeType (*conf_fn_icetImageBufferSizeType)(IceTEnum color_format, IceTEnum depth_format, IceTSizeType width, IceTSizeType height);
 static const conf_fn_icetImageBufferSizeType conf_p_icetImageBufferSizeType = icetImageBufferSizeType;
+typedef IceTSizeType (*conf_fn_icetLayeredImageBufferSize)(IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers);
+static const conf_fn_icetLayeredImageBufferSize conf_p_icetLayeredImageBufferSize = icetLayeredImageBufferSize;
+typedef IceTSizeType (*conf_fn_icetLayeredImageBufferSizeType)(IceTEnum color_format, IceTEnum depth_format, IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers);
+static const conf_fn_icetLayeredImageBufferSizeType conf_p_icetLayeredImageBufferSizeType = icetLayeredImageBufferSizeType;
 typedef IceTImage (*conf_fn_icetImageAssignBuffer)(IceTVoid *buffer, IceTSizeType width, IceTSizeType height);
 static const conf_fn_icetImageAssignBuffer conf_p_icetImageAssignBuffer = icetImageAssignBuffer;
 typedef IceTImage (*conf_fn_icetGetStatePointerImage)(IceTEnum pname, IceTSizeType width, IceTSizeType height, const IceTVoid *color_buffer, const IceTVoid *depth_buffer);
@@ -37,6 +41,14 @@ typedef IceTSizeType (*conf_fn_icetImagePointerBufferSize)(void);
 static const conf_fn_icetImagePointerBufferSize conf_p_icetImagePointerBufferSize = icetImagePointerBufferSize;
 typedef IceTImage (*conf_fn_icetImagePointerAssignBuffer)(IceTVoid *buffer, IceTSizeType width, IceTSizeType height, const IceTVoid *color_buf, const IceTVoid *depth_buf);
 static const conf_fn_icetImagePointerAssignBuffer conf_p_icetImagePointerAssignBuffer = icetImagePointerAssignBuffer;
+typedef IceTImage (*conf_fn_icetGetStatePointerLayeredImage)(IceTEnum pname, IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers, const IceTVoid *color_buffer, const IceTVoid *depth_buffer);
+static const conf_fn_icetGetStatePointerLayeredImage conf_p_icetGetStatePointerLayeredImage = icetGetStatePointerLayeredImage;
+typedef IceTSizeType (*conf_fn_icetLayeredImagePointerBufferSize)(void);
+static const conf_fn_icetLayeredImagePointerBufferSize conf_p_icetLayeredImagePointerBufferSize = icetLayeredImagePointerBufferSize;
+typedef IceTImage (*conf_fn_icetLayeredImagePointerAssignBuffer)(IceTVoid *buffer, IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers, const IceTVoid *color_buffer, const IceTVoid *deoth_buffer);
+static const conf_fn_icetLayeredImagePointerAssignBuffer conf_p_icetLayeredImagePointerAssignBuffer = icetLayeredImagePointerAssignBuffer;
+typedef IceTBoolean (*conf_fn_icetImageIsLayered)(const IceTImage image);
+static const conf_fn_icetImageIsLayered conf_p_icetImageIsLayered = icetImageIsLayered;
 typedef void (*conf_fn_icetImageAdjustForOutput)(IceTImage image);
 static const conf_fn_icetImageAdjustForOutput conf_p_icetImageAdjustForOutput = icetImageAdjustForOutput;
 typedef void (*conf_fn_icetImageAdjustForInput)(IceTImage image);
@@ -53,6 +65,8 @@ typedef const IceTVoid * (*conf_fn_icetImageGetDepthConstVoid)(const IceTImage i
 static const conf_fn_icetImageGetDepthConstVoid conf_p_icetImageGetDepthConstVoid = icetImageGetDepthConstVoid;
 typedef IceTBoolean (*conf_fn_icetImageEqual)(const IceTImage image1, const IceTImage image2);
 static const conf_fn_icetImageEqual conf_p_icetImageEqual = icetImageEqual;
+typedef void (*conf_fn_icetImageSwap)(IceTImage *image1, IceTImage *image2);
+static const conf_fn_icetImageSwap conf_p_icetImageSwap = icetImageSwap;
 typedef void (*conf_fn_icetImageCopyPixels)(const IceTImage in_image, IceTSizeType in_offset, IceTImage out_image, IceTSizeType out_offset, IceTSizeType num_pixels);
 static const conf_fn_icetImageCopyPixels conf_p_icetImageCopyPixels = icetImageCopyPixels;
 typedef void (*conf_fn_icetImageCopyRegion)(const IceTImage in_image, const IceTInt *in_viewport, IceTImage out_image, const IceTInt *out_viewport);
@@ -67,14 +81,24 @@ typedef IceTSizeType (*conf_fn_icetSparseImageBufferSize)(IceTSizeType width, Ic
 static const conf_fn_icetSparseImageBufferSize conf_p_icetSparseImageBufferSize = icetSparseImageBufferSize;
 typedef IceTSizeType (*conf_fn_icetSparseImageBufferSizeType)(IceTEnum color_format, IceTEnum depth_format, IceTSizeType width, IceTSizeType height);
 static const conf_fn_icetSparseImageBufferSizeType conf_p_icetSparseImageBufferSizeType = icetSparseImageBufferSizeType;
+typedef IceTSizeType (*conf_fn_icetSparseLayeredImageBufferSize)(IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers);
+static const conf_fn_icetSparseLayeredImageBufferSize conf_p_icetSparseLayeredImageBufferSize = icetSparseLayeredImageBufferSize;
+typedef IceTSizeType (*conf_fn_icetSparseLayeredImageBufferSizeType)(IceTEnum color_format, IceTEnum depth_format, IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers);
+static const conf_fn_icetSparseLayeredImageBufferSizeType conf_p_icetSparseLayeredImageBufferSizeType = icetSparseLayeredImageBufferSizeType;
 typedef IceTSparseImage (*conf_fn_icetGetStateBufferSparseImage)(IceTEnum pname, IceTSizeType width, IceTSizeType height);
 static const conf_fn_icetGetStateBufferSparseImage conf_p_icetGetStateBufferSparseImage = icetGetStateBufferSparseImage;
 typedef IceTSparseImage (*conf_fn_icetSparseImageAssignBuffer)(IceTVoid *buffer, IceTSizeType width, IceTSizeType height);
 static const conf_fn_icetSparseImageAssignBuffer conf_p_icetSparseImageAssignBuffer = icetSparseImageAssignBuffer;
 typedef IceTSparseImage (*conf_fn_icetSparseImageNull)(void);
 static const conf_fn_icetSparseImageNull conf_p_icetSparseImageNull = icetSparseImageNull;
+typedef IceTSparseImage (*conf_fn_icetGetStateBufferSparseLayeredImage)(IceTEnum pname, IceTSizeType width, IceTSizeType height, IceTLayerCount num_layers);
+static const conf_fn_icetGetStateBufferSparseLayeredImage conf_p_icetGetStateBufferSparseLayeredImage = icetGetStateBufferSparseLayeredImage;
+typedef IceTSparseImage (*conf_fn_icetSparseLayeredImageAssignBuffer)(IceTVoid *buffer, IceTSizeType width, IceTSizeType height);
+static const conf_fn_icetSparseLayeredImageAssignBuffer conf_p_icetSparseLayeredImageAssignBuffer = icetSparseLayeredImageAssignBuffer;
 typedef IceTBoolean (*conf_fn_icetSparseImageIsNull)(const IceTSparseImage image);
 static const conf_fn_icetSparseImageIsNull conf_p_icetSparseImageIsNull = icetSparseImageIsNull;
+typedef IceTBoolean (*conf_fn_icetSparseImageIsLayered)(const IceTSparseImage image);
+static const conf_fn_icetSparseImageIsLayered conf_p_icetSparseImageIsLayered = icetSparseImageIsLayered;
 typedef IceTEnum (*conf_fn_icetSparseImageGetColorFormat)(const IceTSparseImage image);
 static const conf_fn_icetSparseImageGetColorFormat conf_p_icetSparseImageGetColorFormat = icetSparseImageGetColorFormat;
 typedef IceTEnum (*conf_fn_icetSparseImageGetDepthFormat)(const IceTSparseImage image);
@@ -95,14 +119,20 @@ typedef IceTSparseImage (*conf_fn_icetSparseImageUnpackageFromReceive)(IceTVoid 
 static const conf_fn_icetSparseImageUnpackageFromReceive conf_p_icetSparseImageUnpackageFromReceive = icetSparseImageUnpackageFromReceive;
 typedef IceTBoolean (*conf_fn_icetSparseImageEqual)(const IceTSparseImage image1, const IceTSparseImage image2);
 static const conf_fn_icetSparseImageEqual conf_p_icetSparseImageEqual = icetSparseImageEqual;
+typedef void (*conf_fn_icetSparseImageSwap)(IceTSparseImage *image1, IceTSparseImage *image2);
+static const conf_fn_icetSparseImageSwap conf_p_icetSparseImageSwap = icetSparseImageSwap;
 typedef void (*conf_fn_icetSparseImageCopyPixels)(const IceTSparseImage in_image, IceTSizeType in_offset, IceTSizeType num_pixels, IceTSparseImage out_image);
 static const conf_fn_icetSparseImageCopyPixels conf_p_icetSparseImageCopyPixels = icetSparseImageCopyPixels;
 typedef void (*conf_fn_icetSparseImageSplit)(const IceTSparseImage in_image, IceTSizeType in_image_offset, IceTInt num_partitions, IceTInt eventual_num_partitions, IceTSparseImage *out_images, IceTSizeType *offsets);
 static const conf_fn_icetSparseImageSplit conf_p_icetSparseImageSplit = icetSparseImageSplit;
+typedef void (*conf_fn_icetSparseImageSplitAlloc)(const IceTSparseImage in_image, IceTSizeType in_image_offset, IceTInt num_partitions, IceTInt eventual_num_partitions, IceTEnum out_buffer_pname, IceTSparseImage *out_images, IceTSizeType *offsets);
+static const conf_fn_icetSparseImageSplitAlloc conf_p_icetSparseImageSplitAlloc = icetSparseImageSplitAlloc;
 typedef IceTSizeType (*conf_fn_icetSparseImageSplitPartitionNumPixels)(IceTSizeType input_num_pixels, IceTInt num_partitions, IceTInt eventual_num_partitions);
 static const conf_fn_icetSparseImageSplitPartitionNumPixels conf_p_icetSparseImageSplitPartitionNumPixels = icetSparseImageSplitPartitionNumPixels;
 typedef void (*conf_fn_icetSparseImageInterlace)(const IceTSparseImage in_image, IceTInt eventual_num_partitions, IceTEnum scratch_state_buffer, IceTSparseImage out_image);
 static const conf_fn_icetSparseImageInterlace conf_p_icetSparseImageInterlace = icetSparseImageInterlace;
+typedef IceTSparseImage (*conf_fn_icetSparseImageInterlaceAlloc)(const IceTSparseImage in_image, IceTInt eventual_num_partitions, IceTEnum scratch_state_buffer, IceTEnum out_buffer_pname);
+static const conf_fn_icetSparseImageInterlaceAlloc conf_p_icetSparseImageInterlaceAlloc = icetSparseImageInterlaceAlloc;
 typedef IceTSizeType (*conf_fn_icetGetInterlaceOffset)(IceTInt partition_index, IceTInt eventual_num_partitions, IceTSizeType original_image_size);
 static const conf_fn_icetGetInterlaceOffset conf_p_icetGetInterlaceOffset = icetGetInterlaceOffset;
 typedef void (*conf_fn_icetClearImage)(IceTImage image);
@@ -135,6 +165,8 @@ typedef void (*conf_fn_icetCompressedSubComposite)(IceTImage destBuffer, IceTSiz
 static const conf_fn_icetCompressedSubComposite conf_p_icetCompressedSubComposite = icetCompressedSubComposite;
 typedef void (*conf_fn_icetCompressedCompressedComposite)(const IceTSparseImage front_buffer, const IceTSparseImage back_buffer, IceTSparseImage dest_buffer);
 static const conf_fn_icetCompressedCompressedComposite conf_p_icetCompressedCompressedComposite = icetCompressedCompressedComposite;
+typedef IceTSparseImage (*conf_fn_icetCompressedCompressedCompositeAlloc)(const IceTSparseImage front_image, const IceTSparseImage back_image, IceTEnum dest_buffer_pname);
+static const conf_fn_icetCompressedCompressedCompositeAlloc conf_p_icetCompressedCompressedCompositeAlloc = icetCompressedCompressedCompositeAlloc;
 typedef void (*conf_fn_icetImageCorrectBackground)(IceTImage image);
 static const conf_fn_icetImageCorrectBackground conf_p_icetImageCorrectBackground = icetImageCorrectBackground;
 typedef void (*conf_fn_icetClearImageTrueBackground)(IceTImage image);
@@ -155,10 +187,16 @@ int conf_header_IceTDevImage(void)
             { "icetRetrieveStateImage", (conf_any_fn)conf_p_icetRetrieveStateImage },
             { "icetImageBufferSize", (conf_any_fn)conf_p_icetImageBufferSize },
             { "icetImageBufferSizeType", (conf_any_fn)conf_p_icetImageBufferSizeType },
+            { "icetLayeredImageBufferSize", (conf_any_fn)conf_p_icetLayeredImageBufferSize },
+            { "icetLayeredImageBufferSizeType", (conf_any_fn)conf_p_icetLayeredImageBufferSizeType },
             { "icetImageAssignBuffer", (conf_any_fn)conf_p_icetImageAssignBuffer },
             { "icetGetStatePointerImage", (conf_any_fn)conf_p_icetGetStatePointerImage },
             { "icetImagePointerBufferSize", (conf_any_fn)conf_p_icetImagePointerBufferSize },
             { "icetImagePointerAssignBuffer", (conf_any_fn)conf_p_icetImagePointerAssignBuffer },
+            { "icetGetStatePointerLayeredImage", (conf_any_fn)conf_p_icetGetStatePointerLayeredImage },
+            { "icetLayeredImagePointerBufferSize", (conf_any_fn)conf_p_icetLayeredImagePointerBufferSize },
+            { "icetLayeredImagePointerAssignBuffer", (conf_any_fn)conf_p_icetLayeredImagePointerAssignBuffer },
+            { "icetImageIsLayered", (conf_any_fn)conf_p_icetImageIsLayered },
             { "icetImageAdjustForOutput", (conf_any_fn)conf_p_icetImageAdjustForOutput },
             { "icetImageAdjustForInput", (conf_any_fn)conf_p_icetImageAdjustForInput },
             { "icetImageSetDimensions", (conf_any_fn)conf_p_icetImageSetDimensions },
@@ -167,6 +205,7 @@ int conf_header_IceTDevImage(void)
             { "icetImageGetDepthVoid", (conf_any_fn)conf_p_icetImageGetDepthVoid },
             { "icetImageGetDepthConstVoid", (conf_any_fn)conf_p_icetImageGetDepthConstVoid },
             { "icetImageEqual", (conf_any_fn)conf_p_icetImageEqual },
+            { "icetImageSwap", (conf_any_fn)conf_p_icetImageSwap },
             { "icetImageCopyPixels", (conf_any_fn)conf_p_icetImageCopyPixels },
             { "icetImageCopyRegion", (conf_any_fn)conf_p_icetImageCopyRegion },
             { "icetImageClearAroundRegion", (conf_any_fn)conf_p_icetImageClearAroundRegion },
@@ -174,10 +213,15 @@ int conf_header_IceTDevImage(void)
             { "icetImageUnpackageFromReceive", (conf_any_fn)conf_p_icetImageUnpackageFromReceive },
             { "icetSparseImageBufferSize", (conf_any_fn)conf_p_icetSparseImageBufferSize },
             { "icetSparseImageBufferSizeType", (conf_any_fn)conf_p_icetSparseImageBufferSizeType },
+            { "icetSparseLayeredImageBufferSize", (conf_any_fn)conf_p_icetSparseLayeredImageBufferSize },
+            { "icetSparseLayeredImageBufferSizeType", (conf_any_fn)conf_p_icetSparseLayeredImageBufferSizeType },
             { "icetGetStateBufferSparseImage", (conf_any_fn)conf_p_icetGetStateBufferSparseImage },
             { "icetSparseImageAssignBuffer", (conf_any_fn)conf_p_icetSparseImageAssignBuffer },
             { "icetSparseImageNull", (conf_any_fn)conf_p_icetSparseImageNull },
+            { "icetGetStateBufferSparseLayeredImage", (conf_any_fn)conf_p_icetGetStateBufferSparseLayeredImage },
+            { "icetSparseLayeredImageAssignBuffer", (conf_any_fn)conf_p_icetSparseLayeredImageAssignBuffer },
             { "icetSparseImageIsNull", (conf_any_fn)conf_p_icetSparseImageIsNull },
+            { "icetSparseImageIsLayered", (conf_any_fn)conf_p_icetSparseImageIsLayered },
             { "icetSparseImageGetColorFormat", (conf_any_fn)conf_p_icetSparseImageGetColorFormat },
             { "icetSparseImageGetDepthFormat", (conf_any_fn)conf_p_icetSparseImageGetDepthFormat },
             { "icetSparseImageGetWidth", (conf_any_fn)conf_p_icetSparseImageGetWidth },
@@ -188,10 +232,13 @@ int conf_header_IceTDevImage(void)
             { "icetSparseImagePackageForSend", (conf_any_fn)conf_p_icetSparseImagePackageForSend },
             { "icetSparseImageUnpackageFromReceive", (conf_any_fn)conf_p_icetSparseImageUnpackageFromReceive },
             { "icetSparseImageEqual", (conf_any_fn)conf_p_icetSparseImageEqual },
+            { "icetSparseImageSwap", (conf_any_fn)conf_p_icetSparseImageSwap },
             { "icetSparseImageCopyPixels", (conf_any_fn)conf_p_icetSparseImageCopyPixels },
             { "icetSparseImageSplit", (conf_any_fn)conf_p_icetSparseImageSplit },
+            { "icetSparseImageSplitAlloc", (conf_any_fn)conf_p_icetSparseImageSplitAlloc },
             { "icetSparseImageSplitPartitionNumPixels", (conf_any_fn)conf_p_icetSparseImageSplitPartitionNumPixels },
             { "icetSparseImageInterlace", (conf_any_fn)conf_p_icetSparseImageInterlace },
+            { "icetSparseImageInterlaceAlloc", (conf_any_fn)conf_p_icetSparseImageInterlaceAlloc },
             { "icetGetInterlaceOffset", (conf_any_fn)conf_p_icetGetInterlaceOffset },
             { "icetClearImage", (conf_any_fn)conf_p_icetClearImage },
             { "icetClearSparseImage", (conf_any_fn)conf_p_icetClearSparseImage },
@@ -208,6 +255,7 @@ int conf_header_IceTDevImage(void)
             { "icetCompressedComposite", (conf_any_fn)conf_p_icetCompressedComposite },
             { "icetCompressedSubComposite", (conf_any_fn)conf_p_icetCompressedSubComposite },
             { "icetCompressedCompressedComposite", (conf_any_fn)conf_p_icetCompressedCompressedComposite },
+            { "icetCompressedCompressedCompositeAlloc", (conf_any_fn)conf_p_icetCompressedCompressedCompositeAlloc },
             { "icetImageCorrectBackground", (conf_any_fn)conf_p_icetImageCorrectBackground },
             { "icetClearImageTrueBackground", (conf_any_fn)conf_p_icetClearImageTrueBackground },
         };

@@ -9,12 +9,16 @@ typedef const char * (*conf_fn_icetStrategyNameFromEnum)(IceTEnum strategy);
 static const conf_fn_icetStrategyNameFromEnum conf_p_icetStrategyNameFromEnum = icetStrategyNameFromEnum;
 typedef IceTBoolean (*conf_fn_icetStrategySupportsOrdering)(IceTEnum strategy);
 static const conf_fn_icetStrategySupportsOrdering conf_p_icetStrategySupportsOrdering = icetStrategySupportsOrdering;
+typedef IceTBoolean (*conf_fn_icetStrategySupportsLayeredImages)(IceTEnum strategy);
+static const conf_fn_icetStrategySupportsLayeredImages conf_p_icetStrategySupportsLayeredImages = icetStrategySupportsLayeredImages;
 typedef IceTImage (*conf_fn_icetInvokeStrategy)(IceTEnum strategy);
 static const conf_fn_icetInvokeStrategy conf_p_icetInvokeStrategy = icetInvokeStrategy;
 typedef IceTBoolean (*conf_fn_icetSingleImageStrategyValid)(IceTEnum strategy);
 static const conf_fn_icetSingleImageStrategyValid conf_p_icetSingleImageStrategyValid = icetSingleImageStrategyValid;
 typedef const char * (*conf_fn_icetSingleImageStrategyNameFromEnum)(IceTEnum strategy);
 static const conf_fn_icetSingleImageStrategyNameFromEnum conf_p_icetSingleImageStrategyNameFromEnum = icetSingleImageStrategyNameFromEnum;
+typedef IceTBoolean (*conf_fn_icetSingleImageStrategySupportsLayeredImages)(IceTEnum strategy);
+static const conf_fn_icetSingleImageStrategySupportsLayeredImages conf_p_icetSingleImageStrategySupportsLayeredImages = icetSingleImageStrategySupportsLayeredImages;
 typedef void (*conf_fn_icetInvokeSingleImageStrategy)(IceTEnum strategy, const IceTInt *compose_group, IceTInt group_size, IceTInt image_dest, IceTSparseImage input_image, IceTSparseImage *result_image, IceTSizeType *piece_offset);
 static const conf_fn_icetInvokeSingleImageStrategy conf_p_icetInvokeSingleImageStrategy = icetInvokeSingleImageStrategy;
 
@@ -27,9 +31,11 @@ int conf_header_IceTDevStrategySelect(void)
             { "icetStrategyValid", (conf_any_fn)conf_p_icetStrategyValid },
             { "icetStrategyNameFromEnum", (conf_any_fn)conf_p_icetStrategyNameFromEnum },
             { "icetStrategySupportsOrdering", (conf_any_fn)conf_p_icetStrategySupportsOrdering },
+            { "icetStrategySupportsLayeredImages", (conf_any_fn)conf_p_icetStrategySupportsLayeredImages },
             { "icetInvokeStrategy", (conf_any_fn)conf_p_icetInvokeStrategy },
             { "icetSingleImageStrategyValid", (conf_any_fn)conf_p_icetSingleImageStrategyValid },
             { "icetSingleImageStrategyNameFromEnum", (conf_any_fn)conf_p_icetSingleImageStrategyNameFromEnum },
+            { "icetSingleImageStrategySupportsLayeredImages", (conf_any_fn)conf_p_icetSingleImageStrategySupportsLayeredImages },
             { "icetInvokeSingleImageStrategy", (conf_any_fn)conf_p_icetInvokeSingleImageStrategy },
         };
         failures += conf_note_functions(table, sizeof(table)/sizeof(table[0]));

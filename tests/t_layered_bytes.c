@@ -1,0 +1,338 @@
+/* ranks: 1 */
+/* t_layered_bytes.c - the library's layered formats byte for byte
+ * (semantics.md section 11.2, values copied here): sizes of the layered
+ * buffers, compression of caller fragment buffers (the 95-byte example,
+ * empty-fragment rules, unread slots), copy/split of sparse layered
+ * images, the merge of fragment lists with its tie rule (the same bytes
+ * whatever the argument order), the final blend, and the depth errors. */
+
+#include "harness.h"
+#include "reference.h"
+#include "sparse_util.h"
+
+#include <IceTDevImage.h>
+#include <IceTDevState.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LAYERED_MAGIC 0x004D6001
+
+/* Fragment colours of pixel p layer l (RGBA8, alpha 255 or given). */
+typedef struct {
+    IceTUByte color[16][4][4];
+    float depth[16][4];
+    int n, layers;
+} frags;
+
+static void frags_init(frags *f, int n, int layers)
+{
+    int p, l;
+    memset(f, 0, sizeof(*f));
+    f->n = n;
+    f->layers = layers;
+    /* Unread slots hold garbage: colour and NaN depth behind an alpha 0. */
+    for (p = 0; p < n; p++) {
+        for (l = 0; l < layers; l++) {
+            f->color[p][l][0] = 0xEE;
+            f->depth[p][l] = NAN;
+        }
+    }
+}
+
+static void frags_set(frags *f, int p, int l, float depth, int alpha)
+{
+    IceTUByte v = (IceTUByte)((p + 1)*16 + l + 1);
+    f->color[p][l][0] = (IceTUByte)(v < alpha ? v : alpha);
+    f->color[p][l][1] = (IceTUByte)(v/2);
+    f->color[p][l][2] = 0;
+    f->color[p][l][3] = (IceTUByte)alpha;
+    f->depth[p][l] = depth;
+}
+
+static void frag_bytes(su_bytes *e, const frags *f, int p, int l)
+{
+    su_raw(e, f->color[p][l], 4);
+    su_f32(e, f->depth[p][l]);
+}
+
+/* Packs to element p*L + l and compresses with the library. */
+static IceTSparseImage compress(const frags *f, IceTEnum pname)
+{
+    /* One pair per state buffer name: the pointer image refers to them. */
+    static IceTUByte colors[8][16*4*4];
+    static float depths[8][16*4];
+    IceTUByte *color = colors[(pname - ICET_STRATEGY_BUFFER_0) & 7];
+    float *depth = depths[(pname - ICET_STRATEGY_BUFFER_0) & 7];
+    IceTImage image;
+    IceTSparseImage sparse;
+    int p, l;
+    for (p = 0; p < f->n; p++) {
+        for (l = 0; l < f->layers; l++) {
+            memcpy(color + 4*(p*f->layers + l), f->color[p][l], 4);
+            depth[p*f->layers + l] = f->depth[p][l];
+        }
+    }
+    image = icetGetStatePointerLayeredImage(ICET_STRATEGY_BUFFER_0, f->n, 1,
+                                            (IceTLayerCount)f->layers,
+                                            color, depth);
+    sparse = icetGetStateBufferSparseLayeredImage(pname, f->n, 1,
+                                                  (IceTLayerCount)f->layers);
+    icetCompressImage(image, sparse);
+    return sparse;
+}
+
+static void example(frags *f)
+{
+    frags_init(f, 4, 2);
+    frags_set(f, 0, 0, 0.1f, 255);
+    frags_set(f, 0, 1, 0.2f, 255);
+    frags_set(f, 2, 0, 0.3f, 255);
+    frags_set(f, 3, 0, 0.4f, 255);
+    frags_set(f, 3, 1, 0.5f, 255);
+}
+
+static void sizes(void)
+{
+    th_config("layered buffer sizes");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
+             ICET_IMAGE_DEPTH_FLOAT);
+    TH_CHECK_INT(sizeof(IceTLayerCount), 1);
+    TH_CHECK_INT(icetLayeredImagePointerBufferSize(),
+                 sizeof(void *) == 8 ? 52 : 40);
+    /* 28 + 1 + 4*3*2*(4 + 4) */
+    TH_CHECK_INT(icetLayeredImageBufferSize(4, 3, 2), 28 + 1 + 24*8);
+    /* 40 + 12*(1 + 2*8) */
+    TH_CHECK_INT(icetSparseLayeredImageBufferSize(4, 3, 2), 40 + 12*17);
+    /* pixel of 1 byte: + 11 * 6 */
+    TH_CHECK_INT(icetSparseLayeredImageBufferSizeType(
+                     ICET_IMAGE_COLOR_RGBA_FLOAT, ICET_IMAGE_DEPTH_FLOAT,
+                     4, 3, 0), 40 + 12 + 11*6);
+    {
+        IceTSparseImage s = icetGetStateBufferSparseLayeredImage(
+            ICET_STRATEGY_BUFFER_1, 3, 2, 1);
+        su_bytes e;
+        TH_CHECK(icetSparseImageIsLayered(s), "not layered");
+        su_reset(&e);
+        su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_UBYTE,
+                  ICET_IMAGE_DEPTH_FLOAT, 3, 2, 6);
+        su_u32(&e, 6); su_u32(&e, 0); su_u32(&e, 0);
+        su_finish(&e);
+        TH_CHECK_INT(e.n, 40);
+        SU_CHECK_SPARSE(s, &e);
+    }
+    TH_CHECK_NO_ICET_ERROR();
+    su_end();
+    th_config_end();
+}
+
+static void example_bytes(void)
+{
+    frags f;
+    su_bytes e;
+    IceTSparseImage s;
+    th_config("layered compress: the 95-byte example, garbage slots unread");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
+             ICET_IMAGE_DEPTH_FLOAT);
+    example(&f);
+    s = compress(&f, ICET_STRATEGY_BUFFER_1);
+    TH_CHECK_NO_ICET_ERROR();
+    su_reset(&e);
+    su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_UBYTE,
+              ICET_IMAGE_DEPTH_FLOAT, 4, 1, 4);
+    su_u32(&e, 0); su_u32(&e, 1); su_u32(&e, 2);
+    su_u8(&e, 2); frag_bytes(&e, &f, 0, 0); frag_bytes(&e, &f, 0, 1);
+    su_u32(&e, 1); su_u32(&e, 2); su_u32(&e, 3);
+    su_u8(&e, 1); frag_bytes(&e, &f, 2, 0);
+    su_u8(&e, 2); frag_bytes(&e, &f, 3, 0); frag_bytes(&e, &f, 3, 1);
+    su_finish(&e);
+    TH_CHECK_INT(e.n, 95);
+    SU_CHECK_SPARSE(s, &e);
+
+    /* A zero-alpha fragment with colour is empty; what follows is never
+     * read (NaN depths there raise nothing). */
+    frags_init(&f, 3, 3);
+    frags_set(&f, 0, 0, 0.5f, 255);
+    frags_set(&f, 0, 1, 0.25f, 0);       /* empty, colour kept: dropped */
+    frags_set(&f, 0, 2, 0.75f, 255);     /* after an empty one: unread */
+    frags_set(&f, 2, 0, 1.0f, 10);       /* depth exactly 1 is allowed */
+    s = compress(&f, ICET_STRATEGY_BUFFER_1);
+    TH_CHECK_NO_ICET_ERROR();
+    su_reset(&e);
+    su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_UBYTE,
+              ICET_IMAGE_DEPTH_FLOAT, 3, 1, 3);
+    su_u32(&e, 0); su_u32(&e, 1); su_u32(&e, 1);
+    su_u8(&e, 1); frag_bytes(&e, &f, 0, 0);
+    su_u32(&e, 1); su_u32(&e, 1); su_u32(&e, 1);
+    su_u8(&e, 1); frag_bytes(&e, &f, 2, 0);
+    su_finish(&e);
+    SU_CHECK_SPARSE(s, &e);
+    su_end();
+    th_config_end();
+}
+
+static void depth_errors(void)
+{
+    frags f;
+    th_config("layered compress: NaN, out of range and unsorted depths");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
+             ICET_IMAGE_DEPTH_FLOAT);
+    icetDiagnostics(ICET_DIAG_OFF);
+    frags_init(&f, 2, 2);
+    frags_set(&f, 1, 0, NAN, 255);
+    compress(&f, ICET_STRATEGY_BUFFER_1);
+    TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
+    frags_init(&f, 2, 2);
+    frags_set(&f, 0, 0, 0.5f, 255);
+    frags_set(&f, 0, 1, 0.25f, 255);
+    compress(&f, ICET_STRATEGY_BUFFER_1);
+    TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
+    frags_init(&f, 2, 2);
+    frags_set(&f, 0, 0, 0.5f, 255);
+    frags_set(&f, 0, 1, 1.5f, 255);
+    compress(&f, ICET_STRATEGY_BUFFER_1);
+    TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
+    frags_init(&f, 2, 2);
+    frags_set(&f, 0, 0, -0.0f, 255);     /* -0 is a depth of 0 */
+    frags_set(&f, 0, 1, 0.0f, 255);
+    compress(&f, ICET_STRATEGY_BUFFER_1);
+    TH_CHECK_NO_ICET_ERROR();
+    su_end();
+    th_config_end();
+}
+
+/* Copies of ranges equal compressing the range directly. */
+static void copy_ranges(void)
+{
+    frags f;
+    th_rng rng;
+    int p, l, first, count, bad = -1;
+    IceTSparseImage whole;
+    th_config("layered copy pixels == compress of the range");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
+             ICET_IMAGE_DEPTH_FLOAT);
+    th_rng_seed(&rng, 7);
+    frags_init(&f, 16, 3);
+    for (p = 0; p < 16; p++) {
+        int n = th_rng_range(&rng, -2, 3);
+        for (l = 0; l < n; l++) frags_set(&f, p, l, 0.25f*(float)l, 200);
+    }
+    whole = compress(&f, ICET_STRATEGY_BUFFER_2);
+    for (first = 0; first < 16 && bad < 0; first++) {
+        for (count = 1; first + count <= 16; count++) {
+            frags part;
+            IceTSparseImage direct, copy;
+            size_t nd, nc;
+            const unsigned char *bd, *bc;
+            frags_init(&part, count, 3);
+            memcpy(part.color, f.color[first], sizeof(f.color[0])*count);
+            memcpy(part.depth, f.depth[first], sizeof(f.depth[0])*count);
+            direct = compress(&part, ICET_STRATEGY_BUFFER_3);
+            copy = icetGetStateBufferSparseLayeredImage(
+                ICET_STRATEGY_BUFFER_4, count, 1, 3);
+            icetSparseImageCopyPixels(whole, first, count, copy);
+            bd = su_sparse_bytes(direct, &nd);
+            bc = su_sparse_bytes(copy, &nc);
+            /* field 5 (capacity) may differ; compare the rest */
+            if (nd != nc || memcmp(bd, bc, 20) != 0
+                || memcmp(bd + 24, bc + 24, nd - 24) != 0) {
+                bad = first*100 + count;
+                break;
+            }
+        }
+    }
+    TH_CHECK(bad < 0, "range first*100+count = %d differs", bad);
+    TH_CHECK_NO_ICET_ERROR();
+    su_end();
+    th_config_end();
+}
+
+/* Merge: fragments by depth, ties by colour bytes, either argument order
+ * the same bytes; then the blend of the merged pixel. */
+static void merge(void)
+{
+    frags a, b;
+    IceTSparseImage sa, sb, ab, ba;
+    size_t n1, n2;
+    const unsigned char *b1, *b2;
+    su_bytes e;
+    th_config("layered merge: depth order, ties by colour, order-free");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
+             ICET_IMAGE_DEPTH_FLOAT);
+    frags_init(&a, 2, 2);
+    frags_init(&b, 2, 1);
+    frags_set(&a, 0, 0, 0.25f, 128);
+    frags_set(&a, 0, 1, 0.5f, 128);
+    frags_set(&b, 0, 0, 0.25f, 64);      /* ties a's first fragment */
+    frags_set(&b, 1, 0, 0.75f, 255);
+    sa = compress(&a, ICET_STRATEGY_BUFFER_2);
+    sb = compress(&b, ICET_STRATEGY_BUFFER_3);
+    ab = icetCompressedCompressedCompositeAlloc(sa, sb,
+                                                ICET_STRATEGY_BUFFER_4);
+    ba = icetCompressedCompressedCompositeAlloc(sb, sa,
+                                                ICET_STRATEGY_BUFFER_5);
+    TH_CHECK_NO_ICET_ERROR();
+    b1 = su_sparse_bytes(ab, &n1);
+    b2 = su_sparse_bytes(ba, &n2);
+    TH_CHECK(n1 == n2 && memcmp(b1 + 28, b2 + 28, n1 - 28) == 0,
+             "merge depends on argument order");
+    /* Colours (p=0,l=0) of a: (17,8,0,128); of b: (17,8,0,64): a's bytes
+     * are larger at byte 3, so b's fragment comes first. */
+    su_reset(&e);
+    su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_UBYTE,
+              ICET_IMAGE_DEPTH_FLOAT, 2, 1, 2);
+    su_u32(&e, 0); su_u32(&e, 2); su_u32(&e, 4);
+    su_u8(&e, 3); frag_bytes(&e, &b, 0, 0); frag_bytes(&e, &a, 0, 0);
+    frag_bytes(&e, &a, 0, 1);
+    su_u8(&e, 1); frag_bytes(&e, &b, 1, 0);
+    su_finish(&e);
+    TH_CHECK(n1 == e.n && memcmp(b1 + 28, e.b + 28, e.n - 28) == 0,
+             "merged bytes differ from the hand-computed ones");
+
+    /* The blend of the merged image, over a coloured background: float
+     * back to front, rounded once; checked against the reference. */
+    {
+        static const IceTFloat bg[4] = { 0.2f, 0.4f, 0.6f, 1.0f };
+        IceTImage out = su_image(2, 1);
+        const IceTUByte *got;
+        double exact[4];
+        IceTUByte cols[3][4];
+        float deps[3];
+        int c;
+        icetStateSetFloatv(ICET_TRUE_BACKGROUND_COLOR, 4, bg);
+        icetDecompressImage(ab, out);
+        TH_CHECK_NO_ICET_ERROR();
+        got = icetImageGetColorcub(out);
+        memcpy(cols[0], a.color[0][0], 4); deps[0] = 0.25f;
+        memcpy(cols[1], a.color[0][1], 4); deps[1] = 0.5f;
+        memcpy(cols[2], b.color[0][0], 4); deps[2] = 0.25f;
+        {
+            double bgd[4] = { 0.2f, 0.4f, 0.6f, 1.0f };
+            ref_blend_fragments(ICET_IMAGE_COLOR_RGBA_UBYTE, cols, deps, 3,
+                                bgd, exact);
+        }
+        for (c = 0; c < 4; c++) {
+            int want = ref_to_ubyte(exact[c]);
+            TH_CHECK(got != NULL && abs((int)got[c] - want) <= 1,
+                     "channel %d: %d, reference %d", c,
+                     got ? (int)got[c] : -1, want);
+        }
+        TH_CHECK(icetImageGetDepthcf(out) != NULL
+                 && icetImageGetDepthcf(out)[0] == 0.25f
+                 && icetImageGetDepthcf(out)[1] == 0.75f,
+                 "depth is not the front-most fragment's");
+    }
+    su_end();
+    th_config_end();
+}
+
+int t_layered_bytes(void)
+{
+    sizes();
+    example_bytes();
+    depth_errors();
+    copy_ranges();
+    merge();
+    return th_failures() == 0 ? 0 : 1;
+}

@@ -1,0 +1,617 @@
+/* ranks: 1 2 3 4 5 8 */
+/* t_layered_frame.c - icetCompositeLayeredImage against the serial
+ * reference, with SEQUENTIAL and every single-image strategy.
+ *
+ * A scene is a list of fragments per pixel (premultiplied colour, depth
+ * on a few levels so that equal depths occur across ranks).  Fragments
+ * are dealt to random ranks (a non-convex decomposition: ranks interleave
+ * in depth), so layer counts differ per rank and a rank may hold none.
+ * Every rank remakes the whole scene from the seed.  Slots after a
+ * pixel's fragments hold garbage (colour behind alpha 0, NaN depth) and
+ * pixels outside a rank's valid viewport hold garbage fragments: neither
+ * may reach the result.
+ *
+ * Checks on the display rank: colour within 1e-5 (FLOAT) or one step
+ * (UBYTE) of ref_blend_fragments in double precision; depth exactly the
+ * front-most fragment's (1 where empty); and the bits equal to a float
+ * model of the documented blend (fragments in the tie order, back to
+ * front, acc = c + (1 - a)*acc without contraction, UBYTE widened by /255
+ * and rounded once) - the same for every strategy and rank count. */
+
+#include "harness.h"
+#include "reference.h"
+
+#include <IceT.h>
+#include <IceTDevCommunication.h>
+#include <IceTDevImage.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const IceTEnum si_strategies[] = {
+    ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC,
+    ICET_SINGLE_IMAGE_STRATEGY_BSWAP,
+    ICET_SINGLE_IMAGE_STRATEGY_TREE,
+    ICET_SINGLE_IMAGE_STRATEGY_RADIXK,
+    ICET_SINGLE_IMAGE_STRATEGY_RADIXKR,
+    ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING,
+};
+#define NUM_SI (int)(sizeof(si_strategies)/sizeof(si_strategies[0]))
+
+#define MAX_FRAGS 8
+
+typedef struct {
+    double color[4];
+    float depth;
+    int rank;
+} frag;
+
+typedef struct {
+    IceTEnum color_format;
+    int width, height;
+    int empty_rank;          /* rank that gets no fragment (-1: none) */
+    int use_viewports;
+    int colored_bg;
+    int interlace;
+    unsigned long long seed;
+} scene_case;
+
+typedef struct {
+    int n;
+    frag f[MAX_FRAGS];
+} pixel;
+
+static const float bg_colored[4] = { 0.25f, 0.5f, 0.125f, 0.75f };
+
+/* Values exact in both formats: k/255. */
+static double level255(th_rng *rng, int max)
+{
+    return (double)th_rng_range(rng, 0, max)/255.0;
+}
+
+static void make_scene(const scene_case *c, pixel *px, int num_ranks)
+{
+    th_rng rng;
+    int p, k;
+    th_rng_seed(&rng, c->seed);
+    for (p = 0; p < c->width*c->height; p++) {
+        pixel *q = &px[p];
+        q->n = th_rng_unit(&rng) < 0.2 ? 0 : th_rng_range(&rng, 1, MAX_FRAGS);
+        for (k = 0; k < q->n; k++) {
+            frag *f = &q->f[k];
+            int a = th_rng_range(&rng, 1, 255), ch;
+            f->color[3] = a/255.0;
+            for (ch = 0; ch < 3; ch++) f->color[ch] = level255(&rng, a);
+            /* Four levels: many ties, 0 and just below 1 among them. */
+            switch (th_rng_range(&rng, 0, 3)) {
+              case 0: f->depth = 0.0f; break;
+              case 1: f->depth = 0.5f; break;
+              case 2: f->depth = 0.25f; break;
+              default: f->depth = nextafterf(1.0f, 0.0f); break;
+            }
+            do {
+                f->rank = th_rng_range(&rng, 0, num_ranks - 1);
+            } while (num_ranks > 1 && f->rank == c->empty_rank);
+        }
+    }
+}
+
+static void viewport_of(const scene_case *c, int rank, int vp[4])
+{
+    th_rng rng;
+    vp[0] = 0; vp[1] = 0; vp[2] = c->width; vp[3] = c->height;
+    if (!c->use_viewports) return;
+    th_rng_seed(&rng, c->seed*31ull + (unsigned long long)rank);
+    vp[0] = th_rng_range(&rng, 0, c->width/2);
+    vp[1] = th_rng_range(&rng, 0, c->height/2);
+    vp[2] = th_rng_range(&rng, 1, c->width - vp[0]);
+    vp[3] = th_rng_range(&rng, 1, c->height - vp[1]);
+}
+
+static int inside(const int vp[4], int x, int y)
+{
+    return x >= vp[0] && x < vp[0] + vp[2] && y >= vp[1] && y < vp[1] + vp[3];
+}
+
+/* Raw colour of a fragment in the format. */
+static void raw_color(IceTEnum format, const double c[4], unsigned char *out)
+{
+    int ch;
+    if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        for (ch = 0; ch < 4; ch++) out[ch] = ref_to_ubyte(c[ch]);
+    } else {
+        float f[4];
+        for (ch = 0; ch < 4; ch++) f[ch] = (float)c[ch];
+        memcpy(out, f, 16);
+    }
+}
+
+/* This rank's buffers; returns its layer count (0: NULL buffers). */
+static int make_buffers(const scene_case *c, const pixel *px, int rank,
+                        unsigned char **color, float **depth)
+{
+    const size_t cb = ref_color_bytes(c->color_format);
+    int vp[4], layers = 0, p, k, l;
+    viewport_of(c, rank, vp);
+    for (p = 0; p < c->width*c->height; p++) {
+        int mine = 0;
+        for (k = 0; k < px[p].n; k++) mine += px[p].f[k].rank == rank;
+        if (mine > layers) layers = mine;
+    }
+    if (c->use_viewports && layers < 1) layers = 1;   /* room for garbage */
+    *color = NULL;
+    *depth = NULL;
+    if (layers == 0) return 0;
+    *color = malloc(cb*(size_t)(c->width*c->height*layers));
+    *depth = malloc(sizeof(float)*(size_t)(c->width*c->height*layers));
+    if (*color == NULL || *depth == NULL) return -1;
+    for (p = 0; p < c->width*c->height; p++) {
+        unsigned char *cp = *color + cb*(size_t)(p*layers);
+        float *dp = *depth + p*layers;
+        l = 0;
+        if (inside(vp, p % c->width, p / c->width)) {
+            for (k = 0; k < px[p].n; k++) {
+                if (px[p].f[k].rank != rank) continue;
+                raw_color(c->color_format, px[p].f[k].color, cp + cb*l);
+                dp[l] = px[p].f[k].depth;
+                l++;
+            }
+        } else {
+            /* Outside the viewport: an active fragment never to be read. */
+            double junk[4] = { 1.0, 1.0, 1.0, 1.0 };
+            raw_color(c->color_format, junk, cp);
+            dp[0] = 0.0f;
+            l = 1;
+        }
+        /* Stable by depth: the reference sorts all fragments anyway. */
+        {
+            int i, j;
+            for (i = 1; i < l; i++) {
+                unsigned char held[16];
+                float hd = dp[i];
+                memcpy(held, cp + cb*i, cb);
+                for (j = i; j > 0 && dp[j - 1] > hd; j--) {
+                    memcpy(cp + cb*j, cp + cb*(j - 1), cb);
+                    dp[j] = dp[j - 1];
+                }
+                memcpy(cp + cb*j, held, cb);
+                dp[j] = hd;
+            }
+        }
+        for (; l < layers; l++) {
+            memset(cp + cb*l, 0x5A, cb);
+            if (c->color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+                cp[cb*l + 3] = 0;
+            } else {
+                float zero = 0.0f;
+                memcpy(cp + cb*l + 12, &zero, 4);
+            }
+            dp[l] = NAN;
+        }
+    }
+    return layers;
+}
+
+/* The fragments of pixel p that count (inside their rank's viewport). */
+static int pixel_fragments(const scene_case *c, const pixel *q, int p,
+                           unsigned char *cols, float *deps)
+{
+    const size_t cb = ref_color_bytes(c->color_format);
+    int k, n = 0;
+    for (k = 0; k < q->n; k++) {
+        int vp[4];
+        viewport_of(c, q->f[k].rank, vp);
+        if (!inside(vp, p % c->width, p / c->width)) continue;
+        raw_color(c->color_format, q->f[k].color, cols + cb*n);
+        deps[n] = q->f[k].depth;
+        n++;
+    }
+    return n;
+}
+
+/* The documented float blend, as a model of the exact bits. */
+static void float_model(IceTEnum format, unsigned char *cols, float *deps,
+                        int n, const float bg[4], unsigned char *out)
+{
+    const size_t cb = ref_color_bytes(format);
+    int i, j, ch;
+    volatile float acc[4];
+    /* The tie order: depth, then colour bytes. */
+    for (i = 1; i < n; i++) {
+        unsigned char held[16];
+        float hd = deps[i];
+        memcpy(held, cols + cb*i, cb);
+        for (j = i; j > 0 && (deps[j - 1] > hd
+                              || (deps[j - 1] == hd
+                                  && memcmp(cols + cb*(j - 1), held, cb) > 0));
+             j--) {
+            memcpy(cols + cb*j, cols + cb*(j - 1), cb);
+            deps[j] = deps[j - 1];
+        }
+        memcpy(cols + cb*j, held, cb);
+        deps[j] = hd;
+    }
+    for (ch = 0; ch < 4; ch++) acc[ch] = bg[ch];
+    for (i = n - 1; i >= 0; i--) {
+        float f[4], keep;
+        if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+            for (ch = 0; ch < 4; ch++) f[ch] = (float)cols[cb*i + ch]/255.0f;
+        } else {
+            memcpy(f, cols + cb*i, 16);
+        }
+        keep = 1.0f - f[3];
+        for (ch = 0; ch < 4; ch++) {
+            volatile float t = keep*acc[ch];
+            acc[ch] = f[ch] + t;
+        }
+    }
+    if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        for (ch = 0; ch < 4; ch++) {
+            volatile float s = acc[ch]*255.0f;
+            float v = s + 0.5f;
+            out[ch] = v >= 255.0f ? 255 : (v > 0.0f ? (unsigned char)v : 0);
+        }
+    } else {
+        float f[4];
+        for (ch = 0; ch < 4; ch++) f[ch] = acc[ch];
+        memcpy(out, f, 16);
+    }
+}
+
+static void check_image(const scene_case *c, const pixel *px, IceTImage img,
+                        const float bg[4])
+{
+    const size_t cb = ref_color_bytes(c->color_format);
+    const unsigned char *got = icetImageGetColorConstVoid(img, NULL);
+    const float *gd = icetImageGetDepthcf(img);
+    double bgd[4];
+    int p, ch, bad_color = -1, bad_depth = -1, bad_bits = -1;
+    double worst = 0.0;
+    for (ch = 0; ch < 4; ch++) bgd[ch] = bg[ch];
+    if (!TH_CHECK(got != NULL && gd != NULL, "no colour or depth")) return;
+    for (p = 0; p < c->width*c->height; p++) {
+        unsigned char cols[MAX_FRAGS*16], model[16];
+        float deps[MAX_FRAGS], front = 1.0f;
+        double exact[4];
+        int n = pixel_fragments(c, &px[p], p, cols, deps), k;
+        ref_blend_fragments(c->color_format, cols, deps, n, bgd, exact);
+        for (k = 0; k < n; k++) if (deps[k] < front) front = deps[k];
+        for (ch = 0; ch < 4; ch++) {
+            double v;
+            if (c->color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+                v = got[cb*p + ch]/255.0;
+                if (fabs(v - exact[ch]) > 1.0/255.0 + 1e-9) bad_color = p;
+            } else {
+                float fv;
+                memcpy(&fv, got + cb*p + 4*ch, 4);
+                v = fv;
+                if (fabs(v - exact[ch]) > 1e-5) bad_color = p;
+            }
+            if (fabs(v - exact[ch]) > worst) worst = fabs(v - exact[ch]);
+        }
+        if (gd[p] != front) bad_depth = p;
+        float_model(c->color_format, cols, deps, n, bg, model);
+        if (memcmp(model, got + cb*p, cb) != 0) bad_bits = p;
+    }
+    TH_CHECK(bad_color < 0, "pixel %d off the reference (worst %g)",
+             bad_color, worst);
+    TH_CHECK(bad_depth < 0, "pixel %d: depth %g is not the front-most",
+             bad_depth, bad_depth >= 0 ? gd[bad_depth] : 0.0);
+    TH_CHECK(bad_bits < 0, "pixel %d: bits differ from the float model",
+             bad_bits);
+}
+
+static void run_case(const scene_case *c, unsigned char **first_bytes)
+{
+    const int rank = th_rank(), n = th_size();
+    const size_t cb = ref_color_bytes(c->color_format);
+    pixel *px = malloc(sizeof(pixel)*(size_t)(c->width*c->height));
+    unsigned char *color = NULL;
+    float *depth = NULL;
+    int layers, vp[4], s;
+    float bg[4];
+    if (!TH_CHECK(px != NULL, "out of memory")) return;
+    make_scene(c, px, n);
+    layers = make_buffers(c, px, rank, &color, &depth);
+    viewport_of(c, rank, vp);
+    for (s = 0; s < 4; s++) bg[s] = c->colored_bg ? bg_colored[s] : 0.0f;
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    icetSetColorFormat(c->color_format);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    /* Depth is part of the result only without ONE_BUFFER (default on). */
+    icetDisable(ICET_COMPOSITE_ONE_BUFFER);
+    if (c->interlace) icetEnable(ICET_INTERLACE_IMAGES);
+    else icetDisable(ICET_INTERLACE_IMAGES);
+    icetResetTiles();
+    icetAddTile(0, 0, c->width, c->height, 0);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    for (s = 0; s < NUM_SI; s++) {
+        IceTImage image;
+        icetSingleImageStrategy(si_strategies[s]);
+        th_config("layered %s %dx%d %s bg %s%s%s, seed %llu",
+                  icetGetSingleImageStrategyName(), c->width, c->height,
+                  c->color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+                      ? "ubyte" : "float",
+                  c->colored_bg ? "coloured" : "zero",
+                  c->use_viewports ? ", viewports" : "",
+                  c->interlace ? ", interlaced" : "", c->seed);
+        image = icetCompositeLayeredImage(color, depth, layers,
+                                          c->use_viewports ? vp : NULL,
+                                          NULL, NULL, bg);
+        TH_CHECK_NO_ICET_ERROR();
+        if (rank != 0) {
+            TH_CHECK(icetImageIsNull(image), "non-display rank got an image");
+        } else if (TH_CHECK(!icetImageIsNull(image), "no image")) {
+            const unsigned char *bytes = icetImageGetColorConstVoid(image,
+                                                                    NULL);
+            size_t size = cb*(size_t)(c->width*c->height);
+            check_image(c, px, image, bg);
+            /* Bit for bit the same for every single-image strategy. */
+            if (*first_bytes == NULL) {
+                *first_bytes = malloc(size);
+                if (*first_bytes) memcpy(*first_bytes, bytes, size);
+            } else {
+                TH_CHECK(memcmp(*first_bytes, bytes, size) == 0,
+                         "bits differ from the first strategy's");
+            }
+        }
+        th_config_end();
+    }
+    free(color);
+    free(depth);
+    free(px);
+}
+
+static void known_values(void)
+{
+    /* semantics.md 11.1: 4x1, rank 0 a red fragment at .1, rank 1 two
+     * green ones at .2 and .4, alpha .5 premultiplied, RGBA_FLOAT. */
+    const int rank = th_rank();
+    float color[4*4*2];
+    float depth[4*2];
+    const float zero[4] = { 0, 0, 0, 0 };
+    int p, layers = rank == 0 ? 1 : (rank == 1 ? 2 : 0);
+    IceTImage image;
+    if (th_size() < 2) return;
+    th_config("layered known values (two ranks, 4x1, RGBA_FLOAT)");
+    memset(color, 0, sizeof(color));
+    for (p = 0; p < 8; p++) depth[p] = 1.0f;
+    for (p = 0; p < 4; p++) {
+        if (rank == 0) {
+            color[4*p + 0] = 0.5f; color[4*p + 3] = 0.5f;
+            depth[p] = 0.1f;
+        } else if (rank == 1) {
+            color[8*p + 1] = 0.5f; color[8*p + 3] = 0.5f;
+            color[8*p + 5] = 0.5f; color[8*p + 7] = 0.5f;
+            depth[2*p] = 0.2f; depth[2*p + 1] = 0.4f;
+        }
+    }
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetResetTiles();
+    icetAddTile(0, 0, 4, 1, 0);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    image = icetCompositeLayeredImage(layers ? color : NULL,
+                                      layers ? depth : NULL, layers, NULL,
+                                      NULL, NULL, zero);
+    TH_CHECK_NO_ICET_ERROR();
+    if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+        const float *c = icetImageGetColorcf(image);
+        const float want[4] = { 0.5f, 0.375f, 0.0f, 0.875f };
+        for (p = 0; p < 4; p++) {
+            TH_CHECK(memcmp(c + 4*p, want, 16) == 0,
+                     "pixel %d: %g %g %g %g", p, c[4*p], c[4*p + 1],
+                     c[4*p + 2], c[4*p + 3]);
+        }
+    }
+    th_config_end();
+}
+
+static void errors(void)
+{
+    const int rank = th_rank(), n = th_size();
+    float color[4*300], depth[300];
+    const float zero[4] = { 0, 0, 0, 0 };
+    IceTImage image;
+    int l;
+    th_config("layered errors: layer count, overflow, formats, strategy");
+    icetDiagnostics(ICET_DIAG_OFF);
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetResetTiles();
+    icetAddTile(0, 0, 1, 1, 0);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    for (l = 0; l < 300; l++) {
+        color[4*l] = 0.001f; color[4*l + 1] = 0.0f; color[4*l + 2] = 0.0f;
+        color[4*l + 3] = 0.001f;
+        depth[l] = (float)l/300.0f;
+    }
+    /* 256 layers do not fit 8-bit counts: every rank gets the error. */
+    image = icetCompositeLayeredImage(color, depth, rank == 0 ? 256 : 1,
+                                      NULL, NULL, NULL, zero);
+    TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
+    TH_CHECK(icetImageIsNull(image), "an image despite the error");
+
+    /* 200 on each rank: one pixel collects more than 255 (n >= 2). */
+    image = icetCompositeLayeredImage(color, depth, 200, NULL, NULL, NULL,
+                                      zero);
+    TH_CHECK_ICET_ERROR(n >= 2 ? ICET_INVALID_VALUE : ICET_NO_ERROR);
+    if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+        /* The front-most 255 (or 200) fragments of alpha .001 survive:
+         * alpha = 1 - .999^k. */
+        const int k = n >= 2 ? 255 : 200;
+        const double want = 1.0 - pow(0.999, k);
+        TH_CHECK(fabs(icetImageGetColorcf(image)[3] - want) < 1e-5,
+                 "alpha %g, want %g", icetImageGetColorcf(image)[3], want);
+    }
+
+    /* NaN in an active fragment: that rank sees the error. */
+    depth[0] = rank == 0 ? NAN : 0.0f;
+    image = icetCompositeLayeredImage(color, depth, 1, NULL, NULL, NULL,
+                                      zero);
+    TH_CHECK_ICET_ERROR(rank == 0 ? ICET_INVALID_VALUE : ICET_NO_ERROR);
+    depth[0] = 0.0f;
+
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGB_FLOAT);
+    image = icetCompositeLayeredImage(color, depth, 1, NULL, NULL, NULL,
+                                      zero);
+    TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
+    TH_CHECK(icetImageIsNull(image), "an image despite the error");
+    icetDiagnostics(ICET_DIAG_FULL);
+    th_config_end();
+}
+
+/* One pixel with n fragments on rank 0 (others hold none); returns the
+ * display's colour as doubles. */
+static int one_pixel(IceTEnum format, const void *color, const float *depth,
+                     int n, const float bg[4], double out[4])
+{
+    const int rank = th_rank();
+    IceTImage image;
+    int ch;
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    icetSetColorFormat(format);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetResetTiles();
+    icetAddTile(0, 0, 1, 1, 0);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    image = icetCompositeLayeredImage(rank == 0 ? color : NULL,
+                                      rank == 0 ? depth : NULL,
+                                      rank == 0 ? n : 0, NULL, NULL, NULL,
+                                      bg);
+    if (rank != 0 || icetImageIsNull(image)) return rank != 0;
+    for (ch = 0; ch < 4; ch++) {
+        if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+            out[ch] = icetImageGetColorcub(image)[ch]/255.0;
+        } else {
+            out[ch] = icetImageGetColorcf(image)[ch];
+        }
+    }
+    return 1;
+}
+
+static void hard_cases(void)
+{
+    static IceTUByte ub[255][4];
+    static float fl[255][4];
+    static float dp[255];
+    const float zero[4] = { 0, 0, 0, 0 };
+    const float grey[4] = { 0.5f, 0.5f, 0.5f, 1.0f };
+    double got[4], want;
+    int i;
+
+    th_config("layered hard cases: 255 faint fragments (UBYTE, FLOAT)");
+    for (i = 0; i < 255; i++) {
+        ub[i][0] = 1; ub[i][1] = 0; ub[i][2] = 0; ub[i][3] = 1;
+        fl[i][0] = 1e-3f; fl[i][1] = 0.0f; fl[i][2] = 0.0f; fl[i][3] = 1e-3f;
+        dp[i] = (float)i/256.0f;
+    }
+    /* Exact: alpha = 1 - (1 - a)^255.  UBYTE within one step (the fork's
+     * error grows with the count); FLOAT within 1e-5. */
+    if (one_pixel(ICET_IMAGE_COLOR_RGBA_UBYTE, ub, dp, 255, zero, got)
+        && th_rank() == 0) {
+        want = 1.0 - pow(254.0/255.0, 255);
+        TH_CHECK(fabs(got[3] - want) <= 1.0/255.0 && fabs(got[0] - want)
+                 <= 1.0/255.0, "UBYTE alpha %g red %g, exact %g", got[3],
+                 got[0], want);
+    }
+    if (one_pixel(ICET_IMAGE_COLOR_RGBA_FLOAT, fl, dp, 255, zero, got)
+        && th_rank() == 0) {
+        want = 1.0 - pow(1.0 - (double)1e-3f, 255);
+        TH_CHECK(fabs(got[3] - want) <= 1e-5, "FLOAT alpha %g, exact %g",
+                 got[3], want);
+    }
+    TH_CHECK_NO_ICET_ERROR();
+    th_config_end();
+
+    th_config("layered hard cases: opaque first fragment, denormals");
+    /* A first fragment of alpha exactly 1 hides everything: its colour,
+     * bit for bit. */
+    fl[0][0] = 0.25f; fl[0][1] = 0.5f; fl[0][2] = 0.75f; fl[0][3] = 1.0f;
+    if (one_pixel(ICET_IMAGE_COLOR_RGBA_FLOAT, fl, dp, 5, grey, got)
+        && th_rank() == 0) {
+        TH_CHECK(got[0] == 0.25 && got[1] == 0.5 && got[2] == 0.75
+                 && got[3] == 1.0, "opaque front: %g %g %g %g", got[0],
+                 got[1], got[2], got[3]);
+    }
+    /* Denormal colours add (nearly) nothing to the background. */
+    for (i = 0; i < 4; i++) {
+        fl[i][0] = 1e-40f; fl[i][1] = 1e-40f; fl[i][2] = 0.0f;
+        fl[i][3] = 1e-40f;
+        dp[i] = 0.0f;
+    }
+    if (one_pixel(ICET_IMAGE_COLOR_RGBA_FLOAT, fl, dp, 4, grey, got)
+        && th_rank() == 0) {
+        TH_CHECK(fabs(got[0] - 0.5) <= 1e-6 && fabs(got[3] - 1.0) <= 1e-6,
+                 "denormals: %g %g %g %g", got[0], got[1], got[2], got[3]);
+    }
+    TH_CHECK_NO_ICET_ERROR();
+    th_config_end();
+}
+
+/* Z_BUFFER: each rank's front-most fragment, ordinary depth compositing;
+ * ONE_BUFFER (the default) leaves no depth in the result. */
+static void z_buffer_mode(void)
+{
+    const int rank = th_rank(), n = th_size();
+    float color[2][4], depth[2];
+    const float zero[4] = { 0, 0, 0, 0 };
+    IceTImage image;
+    th_config("layered in Z_BUFFER mode: front-most fragments by depth");
+    /* Rank r: fragments at (r+1)/(n+2) and then nearer-looking garbage
+     * that is behind its first (never taken). */
+    color[0][0] = (float)(rank + 1)/16.0f; color[0][1] = 0.0f;
+    color[0][2] = 0.0f; color[0][3] = 1.0f;
+    depth[0] = (float)(n - rank)/(float)(n + 2);
+    color[1][0] = 1.0f; color[1][1] = 1.0f; color[1][2] = 1.0f;
+    color[1][3] = 1.0f;
+    depth[1] = 0.99f;
+    icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER);
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetEnable(ICET_COMPOSITE_ONE_BUFFER);
+    icetResetTiles();
+    icetAddTile(0, 0, 1, 1, 0);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    image = icetCompositeLayeredImage(color, depth, 2, NULL, NULL, NULL,
+                                      zero);
+    TH_CHECK_NO_ICET_ERROR();
+    if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+        /* The last rank is nearest. */
+        TH_CHECK(icetImageGetColorcf(image)[0] == (float)n/16.0f,
+                 "red %g, want %g", icetImageGetColorcf(image)[0],
+                 (float)n/16.0f);
+        TH_CHECK_INT(icetImageGetDepthFormat(image), ICET_IMAGE_DEPTH_NONE);
+    }
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    th_config_end();
+}
+
+int t_layered_frame(void)
+{
+    IceTContext context = icetCreateContext(th_comm());
+    static const scene_case cases[] = {
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 7, 5, -1, 0, 0, 0, 11 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 7, 5, -1, 0, 1, 1, 12 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 9, 4, 1, 1, 1, 0, 13 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 5, 3, 0, 1, 0, 1, 14 },
+    };
+    size_t i;
+    for (i = 0; i < sizeof(cases)/sizeof(cases[0]); i++) {
+        unsigned char *first = NULL;
+        run_case(&cases[i], &first);
+        free(first);
+    }
+    known_values();
+    hard_cases();
+    z_buffer_mode();
+    errors();
+    icetDestroyContext(context);
+    return th_failures() == 0 ? 0 : 1;
+}
