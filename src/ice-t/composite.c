@@ -183,6 +183,13 @@ static void icetLayeredTake(const IceTSparseCursor *c, IceTSizeType k,
         *frags = c->frags_left;
         return;
     }
+    if (c->frags_left == c->active_left) {
+        /* Every active pixel has a fragment, so here each has exactly
+         * one (1-layer images): records of one size. */
+        *bytes = k*(ICET_LAYER_COUNT_BYTES + c->unit);
+        *frags = k;
+        return;
+    }
     for (i = 0; i < k; i++) {
         IceTSizeType n = icetLoadLayerCount(c->pos + b);
         if (n > c->frags_left - f) n = c->frags_left - f;
@@ -219,6 +226,7 @@ static inline void icetMergeFragments(IceTSparseCursor *f,
     const IceTByte *pf, *pb, *ef, *eb;
     IceTSizeType total, written = 0;
     IceTByte *count_at = w->out;
+    IceTByte *out;
     /* Counts beyond the runs' totals are corrupt: clamp, never overrun. */
     if (nf > f->frags_left) nf = f->frags_left;
     if (nb > b->frags_left) nb = b->frags_left;
@@ -231,21 +239,22 @@ static inline void icetMergeFragments(IceTSparseCursor *f,
         total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
         icet_layer_overflow = ICET_TRUE;
     }
-    w->out += ICET_LAYER_COUNT_BYTES;
+    /* A local output pointer: the copies could otherwise alias *w. */
+    out = w->out + ICET_LAYER_COUNT_BYTES;
     while (written < total) {
-        const IceTByte **from;
-        if (pb >= eb) {
-            from = &pf;
-        } else if (pf >= ef) {
-            from = &pb;
+        const int from_back = pb < eb
+            && (pf >= ef || icetFragmentBefore(pb, pf, color_bytes));
+        if (from_back) {
+            memcpy(out, pb, (size_t)frag);
+            pb += frag;
         } else {
-            from = icetFragmentBefore(pb, pf, color_bytes) ? &pb : &pf;
+            memcpy(out, pf, (size_t)frag);
+            pf += frag;
         }
-        memcpy(w->out, *from, (size_t)frag);
-        w->out += frag;
-        *from += frag;
+        out += frag;
         written++;
     }
+    w->out = out;
     icetStoreLayerCount(count_at, total);
     f->pos = ef;
     b->pos = eb;

@@ -28,6 +28,13 @@ static void icetLayeredSkip(const IceTSparseCursor *c, IceTSizeType k,
         *frags = c->frags_left;
         return;
     }
+    if (c->frags_left == c->active_left) {
+        /* Every active pixel has a fragment, so here each has exactly
+         * one (1-layer images): records of one size. */
+        *bytes = k*(ICET_LAYER_COUNT_BYTES + c->unit);
+        *frags = k;
+        return;
+    }
     for (i = 0; i < k; i++) {
         IceTSizeType n = icetLoadLayerCount(c->pos + b);
         if (n > c->frags_left - f) n = c->frags_left - f;
