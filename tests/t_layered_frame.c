@@ -54,6 +54,7 @@ typedef struct {
     int use_viewports;
     int colored_bg;
     int interlace;
+    int two_tiles;           /* left half on rank 0, right half on rank 1 */
     unsigned long long seed;
 } scene_case;
 
@@ -260,7 +261,7 @@ static void float_model(IceTEnum format, unsigned char *cols, float *deps,
 }
 
 static void check_image(const scene_case *c, const pixel *px, IceTImage img,
-                        const float bg[4])
+                        const float bg[4], int x0, int tile_w)
 {
     const size_t cb = ref_color_bytes(c->color_format);
     const unsigned char *got = icetImageGetColorConstVoid(img, NULL);
@@ -270,11 +271,12 @@ static void check_image(const scene_case *c, const pixel *px, IceTImage img,
     double worst = 0.0;
     for (ch = 0; ch < 4; ch++) bgd[ch] = bg[ch];
     if (!TH_CHECK(got != NULL && gd != NULL, "no colour or depth")) return;
-    for (p = 0; p < c->width*c->height; p++) {
+    for (p = 0; p < tile_w*c->height; p++) {
         unsigned char cols[MAX_FRAGS*16], model[16];
         float deps[MAX_FRAGS], front = 1.0f;
         double exact[4];
-        int n = pixel_fragments(c, &px[p], p, cols, deps), k;
+        const int g = (p/tile_w)*c->width + x0 + p % tile_w;  /* global */
+        int n = pixel_fragments(c, &px[g], g, cols, deps), k;
         ref_blend_fragments(c->color_format, cols, deps, n, bgd, exact);
         for (k = 0; k < n; k++) if (deps[k] < front) front = deps[k];
         for (ch = 0; ch < 4; ch++) {
@@ -324,29 +326,41 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
     if (c->interlace) icetEnable(ICET_INTERLACE_IMAGES);
     else icetDisable(ICET_INTERLACE_IMAGES);
     icetResetTiles();
-    icetAddTile(0, 0, c->width, c->height, 0);
+    if (c->two_tiles && n > 1) {
+        icetAddTile(0, 0, c->width/2, c->height, 0);
+        icetAddTile(c->width/2, 0, c->width - c->width/2, c->height, 1);
+    } else {
+        icetAddTile(0, 0, c->width, c->height, 0);
+    }
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
     for (s = 0; s < NUM_SI; s++) {
         IceTImage image;
         icetSingleImageStrategy(si_strategies[s]);
-        th_config("layered %s %dx%d %s bg %s%s%s, seed %llu",
+        th_config("layered %s %dx%d %s bg %s%s%s%s, seed %llu",
                   icetGetSingleImageStrategyName(), c->width, c->height,
                   c->color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
                       ? "ubyte" : "float",
                   c->colored_bg ? "coloured" : "zero",
                   c->use_viewports ? ", viewports" : "",
-                  c->interlace ? ", interlaced" : "", c->seed);
+                  c->interlace ? ", interlaced" : "",
+                  c->two_tiles ? ", two tiles" : "", c->seed);
         image = icetCompositeLayeredImage(color, depth, layers,
                                           c->use_viewports ? vp : NULL,
                                           NULL, NULL, bg);
         TH_CHECK_NO_ICET_ERROR();
-        if (rank != 0) {
+        if (rank != 0 && !(c->two_tiles && n > 1 && rank == 1)) {
             TH_CHECK(icetImageIsNull(image), "non-display rank got an image");
         } else if (TH_CHECK(!icetImageIsNull(image), "no image")) {
             const unsigned char *bytes = icetImageGetColorConstVoid(image,
                                                                     NULL);
-            size_t size = cb*(size_t)(c->width*c->height);
-            check_image(c, px, image, bg);
+            const int halves = c->two_tiles && n > 1;
+            const int x0 = halves && rank == 1 ? c->width/2 : 0;
+            const int tile_w = !halves ? c->width
+                             : (rank == 0 ? c->width/2
+                                          : c->width - c->width/2);
+            size_t size = cb*(size_t)(tile_w*c->height);
+            TH_CHECK_INT(icetImageGetWidth(image), tile_w);
+            check_image(c, px, image, bg, x0, tile_w);
             /* Bit for bit the same for every single-image strategy. */
             if (*first_bytes == NULL) {
                 *first_bytes = malloc(size);
@@ -463,6 +477,81 @@ static void errors(void)
     TH_CHECK(icetImageIsNull(image), "an image despite the error");
     icetDiagnostics(ICET_DIAG_FULL);
     th_config_end();
+}
+
+/* The layered draw callback of draw_frame_case: the buffers made for
+ * icetCompositeLayeredImage, the tile being the whole render window. */
+static const unsigned char *draw_color;
+static const float *draw_depth;
+static int draw_layers;
+static int draw_calls;
+
+static IceTInt draw_layered(const IceTDouble *projection,
+                            const IceTDouble *modelview,
+                            const IceTInt *readback,
+                            const IceTVoid **color, const IceTVoid **depth)
+{
+    (void)projection; (void)modelview; (void)readback;
+    draw_calls++;
+    *color = draw_color;
+    *depth = draw_depth;
+    return draw_layers;
+}
+
+/* icetDrawFrame with the layered callback gives the bits of
+ * icetCompositeLayeredImage for the same buffers. */
+static void draw_frame_case(void)
+{
+    static const scene_case c = {
+        ICET_IMAGE_COLOR_RGBA_UBYTE, 6, 5, -1, 0, 1, 0, 0, 21
+    };
+    const int rank = th_rank();
+    pixel *px = malloc(sizeof(pixel)*(size_t)(c.width*c.height));
+    unsigned char *color = NULL;
+    float *depth = NULL;
+    unsigned char *composited = NULL;
+    const size_t bytes = 4*(size_t)(c.width*c.height);
+    IceTImage image;
+    if (!TH_CHECK(px != NULL, "out of memory")) return;
+    th_config("layered icetDrawFrame callback == icetCompositeLayeredImage");
+    make_scene(&c, px, th_size());
+    draw_layers = make_buffers(&c, px, rank, &color, &depth);
+    draw_color = color;
+    draw_depth = depth;
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    icetSetColorFormat(c.color_format);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetDisable(ICET_COMPOSITE_ONE_BUFFER);
+    icetResetTiles();
+    icetAddTile(0, 0, c.width, c.height, 0);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    image = icetCompositeLayeredImage(color, depth, draw_layers, NULL, NULL,
+                                      NULL, bg_colored);
+    if (rank == 0 && !icetImageIsNull(image)) {
+        composited = malloc(bytes);
+        if (composited) {
+            memcpy(composited, icetImageGetColorcub(image), bytes);
+        }
+        check_image(&c, px, image, bg_colored, 0, c.width);
+    }
+    icetLayeredDrawCallback(draw_layered);
+    draw_calls = 0;
+    image = icetDrawFrame(NULL, NULL, bg_colored);
+    TH_CHECK_NO_ICET_ERROR();
+    TH_CHECK(draw_calls == 1, "callback called %d times", draw_calls);
+    if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+        TH_CHECK(composited != NULL
+                 && memcmp(composited, icetImageGetColorcub(image), bytes)
+                        == 0, "draw frame differs from composite");
+        check_image(&c, px, image, bg_colored, 0, c.width);
+    }
+    icetLayeredDrawCallback(NULL);
+    th_config_end();
+    free(composited);
+    free(color);
+    free(depth);
+    free(px);
 }
 
 /* One pixel with n fragments on rank 0 (others hold none); returns the
@@ -597,10 +686,12 @@ int t_layered_frame(void)
 {
     IceTContext context = icetCreateContext(th_comm());
     static const scene_case cases[] = {
-        { ICET_IMAGE_COLOR_RGBA_FLOAT, 7, 5, -1, 0, 0, 0, 11 },
-        { ICET_IMAGE_COLOR_RGBA_UBYTE, 7, 5, -1, 0, 1, 1, 12 },
-        { ICET_IMAGE_COLOR_RGBA_FLOAT, 9, 4, 1, 1, 1, 0, 13 },
-        { ICET_IMAGE_COLOR_RGBA_UBYTE, 5, 3, 0, 1, 0, 1, 14 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 7, 5, -1, 0, 0, 0, 0, 11 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 7, 5, -1, 0, 1, 1, 0, 12 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 9, 4, 1, 1, 1, 0, 0, 13 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 5, 3, 0, 1, 0, 1, 0, 14 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 11, 6, -1, 1, 1, 1, 1, 15 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 8, 3, 1, 0, 0, 0, 1, 16 },
     };
     size_t i;
     for (i = 0; i < sizeof(cases)/sizeof(cases[0]); i++) {
@@ -609,6 +700,7 @@ int t_layered_frame(void)
         free(first);
     }
     known_values();
+    draw_frame_case();
     hard_cases();
     z_buffer_mode();
     errors();

@@ -204,14 +204,20 @@ icetDrawFrame(const IceTDouble *projection_matrix,
 
     if (!frame_allowed("icetDrawFrame")) return icetImageNull();
     callback = icetUnsafeStateGetPointer(ICET_DRAW_FUNCTION);
-    if (callback == NULL || callback[0] == NULL) {
+    if ((callback == NULL || callback[0] == NULL)
+        && icetFrameLayeredCallback() == NULL) {
         icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
         return icetImageNull();
     }
     begin_frame(projection_matrix, modelview_matrix, background_color);
     icetStateSetBoolean(ICET_PRE_RENDERED, ICET_FALSE);
     icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
-    return draw_frame(NULL);
+    icetFrameLayeredDrawBegin();
+    {
+        IceTImage image = draw_frame(NULL);
+        icetFrameLayeredDrawEnd();
+        return image;
+    }
 }
 
 IceTImage

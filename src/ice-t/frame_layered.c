@@ -58,16 +58,75 @@ IceTSizeType icetFrameLayeredSparseLayers(void)
 {
     IceTBoolean pre_rendered = ICET_FALSE;
     IceTEnum mode = 0;
-    IceTImage buffers;
+    IceTImage buffers = icetImageNull();
     icetGetBooleanv(ICET_PRE_RENDERED, &pre_rendered);
     icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
-    if (!pre_rendered || mode != ICET_COMPOSITE_MODE_BLEND
-        || icetStateGetType(ICET_RENDER_BUFFER) != ICET_VOID) {
-        return -1;
+    if (mode != ICET_COMPOSITE_MODE_BLEND) return -1;
+    if (icetStateGetType(ICET_RENDER_BUFFER) == ICET_VOID) {
+        buffers = icetRetrieveStateImage(ICET_RENDER_BUFFER);
     }
-    buffers = icetRetrieveStateImage(ICET_RENDER_BUFFER);
-    if (!icetImageIsLayered(buffers)) return -1;
+    if (!pre_rendered && icetFrameLayeredCallback() != NULL) {
+        /* Drawn layered; a tile not rendered gets a cleared image. */
+        return icetImageIsLayered(buffers)
+            ? icetLayeredImageGetNumLayers(buffers) : 0;
+    }
+    if (!pre_rendered || !icetImageIsLayered(buffers)) return -1;
     return icetLayeredImageGetNumLayers(buffers);
+}
+
+/* ---- The layered draw callback ------------------------------------------ */
+
+void icetLayeredDrawCallback(IceTLayeredDrawCallbackType callback)
+{
+    /* A data pointer, as for icetDrawCallback. */
+    icetStateSetPointer(ICET_LAYERED_DRAW_FUNCTION, (const IceTVoid *)callback);
+}
+
+IceTLayeredDrawCallbackType icetFrameLayeredCallback(void)
+{
+    if (icetStateGetType(ICET_LAYERED_DRAW_FUNCTION) != ICET_POINTER
+        || icetStateGetNumEntries(ICET_LAYERED_DRAW_FUNCTION) < 1) {
+        return NULL;
+    }
+    return (IceTLayeredDrawCallbackType)
+        icetUnsafeStateGetPointer(ICET_LAYERED_DRAW_FUNCTION)[0];
+}
+
+void icetFrameLayeredDrawBegin(void)
+{
+    IceTEnum mode = 0;
+    const IceTBoolean correct = ICET_FALSE;
+    if (icetFrameLayeredCallback() == NULL) return;
+    icetLayeredResetOverflow();
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
+    if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        /* As for icetCompositeLayeredImage: the blend starts from it. */
+        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION, correct);
+    }
+}
+
+void icetFrameLayeredDrawEnd(void)
+{
+    IceTInt flag, ranks = 1, i;
+    IceTInt *flags;
+    IceTBoolean any = ICET_FALSE;
+    if (icetFrameLayeredCallback() == NULL) return;
+    /* Layer counts are known only once drawn: always ask everyone. */
+    icetGetIntegerv(ICET_NUM_PROCESSES, &ranks);
+    flags = icetGetStateBuffer(LAYERED_COUNTS_BUF,
+                    (IceTSizeType)(sizeof(IceTInt)*(size_t)ranks));
+    if (flags == NULL) return;
+    flag = icetLayeredOverflowed() ? 1 : 0;
+    icetCommAllgather(&flag, 1, ICET_INT, flags);
+    for (i = 0; i < ranks; i++) {
+        if (flags[i]) any = ICET_TRUE;
+    }
+    if (any) {
+        icetRaiseError(ICET_INVALID_VALUE, "icetDrawFrame: a pixel collected"
+                       " more fragments than IceTLayerCount holds (%d); it"
+                       " keeps its front-most ones.  Configure with a wider"
+                       " ICET_LAYER_COUNT_T.", (int)ICET_LAYER_COUNT_MAX);
+    }
 }
 
 /* What this rank brings: its layer count, or -1 if its arguments are bad

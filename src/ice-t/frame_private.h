@@ -29,4 +29,11 @@ IceTImage icetFrameCallerBuffers(IceTSizeType width,
  * through the classic path as their front-most fragments). */
 IceTSizeType icetFrameLayeredSparseLayers(void);
 
+/* The layered draw callback, or NULL when none is set. */
+IceTLayeredDrawCallbackType icetFrameLayeredCallback(void);
+/* Around a frame of icetDrawFrame: with a layered callback, overflow is
+ * reset first and reported to every rank at the end (collective). */
+void icetFrameLayeredDrawBegin(void);
+void icetFrameLayeredDrawEnd(void);
+
 #endif /* ICET_FRAME_PRIVATE_H */

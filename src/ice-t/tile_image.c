@@ -17,6 +17,7 @@
 #include <IceTDevTiming.h>
 
 #include "frame_private.h"
+#include "layered_private.h"
 
 #include <stddef.h>
 
@@ -99,6 +100,43 @@ static IceTBoolean already_rendered(const IceTInt *window)
         && rendered[2] == window[2] && rendered[3] == window[3];
 }
 
+/* The layered draw callback for a window; its buffers become the render
+ * buffer (a layered pointer image).  Bad answers raise an error and count
+ * as no layers, so the frame still completes on every rank. */
+static IceTImage render_layered(const IceTInt *window,
+                                const IceTInt *readback,
+                                IceTInt render_width,
+                                IceTInt render_height)
+{
+    IceTDouble projection[16];
+    const IceTVoid *color = NULL, *depth = NULL;
+    IceTInt layers;
+    icetGetViewportProject(window[0], window[1], window[2], window[3],
+                           projection);
+    icetMatrixPostMultiply(projection,
+                           icetUnsafeStateGetDouble(ICET_PROJECTION_MATRIX));
+    icetTimingRenderBegin();
+    in_callback = ICET_TRUE;
+    layers = icetFrameLayeredCallback()(
+        projection, icetUnsafeStateGetDouble(ICET_MODELVIEW_MATRIX),
+        readback, &color, &depth);
+    in_callback = ICET_FALSE;
+    icetTimingRenderEnd();
+    if (layers < 0 || (IceTInt64)layers > ICET_LAYER_COUNT_MAX
+        || (layers > 0 && (color == NULL || depth == NULL))) {
+        icetRaiseError(ICET_INVALID_VALUE, "Layered draw callback gave %d"
+                       " layers (buffers %p, %p); IceTLayerCount (CMake"
+                       " ICET_LAYER_COUNT_T) holds at most %d.", (int)layers,
+                       color, depth, (int)ICET_LAYER_COUNT_MAX);
+        layers = 0;
+    }
+    return icetGetStatePointerLayeredImage(ICET_RENDER_BUFFER, render_width,
+                                           render_height,
+                                           (IceTLayerCount)layers,
+                                           layers > 0 ? color : NULL,
+                                           layers > 0 ? depth : NULL);
+}
+
 /* Calls the draw callback for a render-size window of the display and
  * returns the image, or the null image if the tile needs no rendering.
  * source_viewport receives the tile region's place in the image. */
@@ -141,6 +179,12 @@ static IceTImage render_tile(const tile_info *info,
         return icetRetrieveStateImage(ICET_RENDER_BUFFER);
     }
 
+    if (icetFrameLayeredCallback() != NULL) {
+        image = render_layered(window, readback, render_width,
+                               render_height);
+        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 4, window);
+        return image;
+    }
     stored = icetUnsafeStateGetPointer(ICET_DRAW_FUNCTION);
     if (stored == NULL || stored[0] == NULL) {
         icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
@@ -201,6 +245,7 @@ icetGetCompressedTileImage(IceTInt tile)
     if (!get_tile_info(tile, &info, "icetGetCompressedTileImage")) {
         return icetSparseImageNull();
     }
+    source = tile_source(&info, source_viewport);
     layers = icetFrameLayeredSparseLayers();
     if (layers >= 0) {
         sparse = icetGetStateBufferSparseLayeredImage(
@@ -212,7 +257,6 @@ icetGetCompressedTileImage(IceTInt tile)
                                                info.viewport[3]);
     }
     if (icetSparseImageIsNull(sparse)) return sparse;
-    source = tile_source(&info, source_viewport);
     if (icetImageIsNull(source)) return sparse;  /* stays cleared */
     shift_viewport(info.region, info.viewport[0], info.viewport[1],
                    target_viewport);

@@ -149,6 +149,18 @@ typedef void (*IceTDrawCallbackType)(const IceTDouble *projection_matrix,
                                      const IceTInt *readback_viewport,
                                      IceTImage result);
 
+/* Layered extension (doc/layered.md): renders the window of the frame and
+ * returns its layer count L, pointing *color_buffer and *depth_buffer at
+ * buffers it owns until the frame ends.  They cover the render size
+ * (readback_viewport lies within it), pixel p's layer l at element
+ * p*L + l, as for icetCompositeLayeredImage; L 0 may leave them NULL. */
+typedef IceTInt (*IceTLayeredDrawCallbackType)(
+                                    const IceTDouble *projection_matrix,
+                                    const IceTDouble *modelview_matrix,
+                                    const IceTInt *readback_viewport,
+                                    const IceTVoid **color_buffer,
+                                    const IceTVoid **depth_buffer);
+
 /* Data types (IceTEnum names for the arithmetic types) */
 #define ICET_BOOLEAN                                  ((IceTEnum)0x8000)
 #define ICET_BYTE                                     ((IceTEnum)0x8001)
@@ -241,6 +253,8 @@ typedef void (*IceTDrawCallbackType)(const IceTDouble *projection_matrix,
 #define ICET_RENDER_LAYER_HOLDS_BUFFER                ((IceTEnum)0x0062)
 #define ICET_GET_RENDERED_BUFFER_IMAGE                ((IceTEnum)0x0063)
 #define ICET_GET_COMPRESSED_RENDERED_BUFFER_IMAGE     ((IceTEnum)0x0064)
+/* Layered extension: the IceTLayeredDrawCallbackType of icetDrawFrame. */
+#define ICET_LAYERED_DRAW_FUNCTION                    ((IceTEnum)0x0065)
 
 /* State ranges */
 #define ICET_STATE_FRAME_START                        ((IceTEnum)0x0080)
@@ -496,6 +510,9 @@ ICET_EXPORT const char *icetGetSingleImageStrategyName(void);
 ICET_EXPORT void icetCompositeOrder(const IceTInt *process_ranks);
 
 ICET_EXPORT void icetDrawCallback(IceTDrawCallbackType callback);
+/* Layered extension: while set (not NULL), icetDrawFrame renders layered
+ * images through this callback instead of the one above. */
+ICET_EXPORT void icetLayeredDrawCallback(IceTLayeredDrawCallbackType callback);
 
 /* Collective.  Renders through the draw callback and composites; returns
  * the image of the tile this rank displays (memory owned by the context,
