@@ -20,6 +20,7 @@
 
 #include "harness.h"
 #include "reference.h"
+#include "upstream_comm.h"
 
 #include <IceT.h>
 #include <IceTDevCommunication.h>
@@ -682,6 +683,27 @@ static void z_buffer_mode(void)
     th_config_end();
 }
 
+/* A communicator of upstream's layout (no probe): the sized messages fall
+ * back to size first, and layered compositing works the same. */
+static void upstream_case(IceTContext main_context)
+{
+    static const scene_case c = {
+        ICET_IMAGE_COLOR_RGBA_FLOAT, 6, 4, -1, 0, 1, 1, 0, 31
+    };
+    unsigned char *first = NULL;
+    MPI_Comm dup;
+    IceTCommunicator upstream;
+    IceTContext context;
+    MPI_Comm_dup(MPI_COMM_WORLD, &dup);
+    upstream = th_upstream_comm(dup);
+    context = icetCreateContext(upstream);
+    run_case(&c, &first);
+    free(first);
+    icetDestroyContext(context);
+    upstream->Destroy(upstream);
+    icetSetContext(main_context);
+}
+
 int t_layered_frame(void)
 {
     IceTContext context = icetCreateContext(th_comm());
@@ -699,6 +721,7 @@ int t_layered_frame(void)
         run_case(&cases[i], &first);
         free(first);
     }
+    upstream_case(context);
     known_values();
     draw_frame_case();
     hard_cases();
