@@ -96,6 +96,12 @@ target_include_directories(IceTCore PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/include>
   $<INSTALL_INTERFACE:${ICET_INSTALL_INCLUDE_DIR}>)
 target_compile_options(IceTCore PRIVATE ${ICET_WARNING_FLAGS})
+# The layered blend is one code path on every machine: no fused
+# multiply-add (doc/layered.md, "Bitwise identity").
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/ice-t/decompress_layered.c
+    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
 if(UNIX)
   target_link_libraries(IceTCore PUBLIC m)
 endif()
@@ -131,6 +137,14 @@ if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
   include(IceTTestCommand)     # icet_test_mpiexec() for the directories below
   add_subdirectory(tests/conformance)
   add_subdirectory(tests/consumer)
+endif()
+
+# Benchmark of layered compositing (tools/bench).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  option(ICET_BUILD_BENCH "Build tools/bench (layered_bench)" ON)
+endif()
+if(ICET_USE_MPI AND ICET_BUILD_BENCH)
+  add_subdirectory(tools/bench)
 endif()
 
 # The main job (a picture from 4 ranks); needs MPI and libpng.  Not part of

@@ -46,6 +46,15 @@ typedef struct IceTCommRequestStruct {
 } *IceTCommRequest;
 #define ICET_COMM_REQUEST_NULL ((IceTCommRequest)NULL)
 
+/* What a probe learns of a message that has arrived: sender, tag and
+ * element count (layered extension; the communicator struct below is
+ * unchanged, see icetCommProbe in IceTDevCommunication.h). */
+typedef struct {
+    int src;
+    int tag;
+    int count;
+} IceTCommRecvInfo;
+
 /* The communicator: a table of operations and the implementation's data.
  * The member order is upstream's, so communicators written for IceT 2.2
  * (VTK, ParaView) work unchanged.  Counts are in elements of `datatype`. */
@@ -140,6 +149,18 @@ typedef void (*IceTDrawCallbackType)(const IceTDouble *projection_matrix,
                                      const IceTInt *readback_viewport,
                                      IceTImage result);
 
+/* Layered extension (doc/layered.md): renders the window of the frame and
+ * returns its layer count L, pointing *color_buffer and *depth_buffer at
+ * buffers it owns until the frame ends.  They cover the render size
+ * (readback_viewport lies within it), pixel p's layer l at element
+ * p*L + l, as for icetCompositeLayeredImage; L 0 may leave them NULL. */
+typedef IceTInt (*IceTLayeredDrawCallbackType)(
+                                    const IceTDouble *projection_matrix,
+                                    const IceTDouble *modelview_matrix,
+                                    const IceTInt *readback_viewport,
+                                    const IceTVoid **color_buffer,
+                                    const IceTVoid **depth_buffer);
+
 /* Data types (IceTEnum names for the arithmetic types) */
 #define ICET_BOOLEAN                                  ((IceTEnum)0x8000)
 #define ICET_BYTE                                     ((IceTEnum)0x8001)
@@ -232,6 +253,8 @@ typedef void (*IceTDrawCallbackType)(const IceTDouble *projection_matrix,
 #define ICET_RENDER_LAYER_HOLDS_BUFFER                ((IceTEnum)0x0062)
 #define ICET_GET_RENDERED_BUFFER_IMAGE                ((IceTEnum)0x0063)
 #define ICET_GET_COMPRESSED_RENDERED_BUFFER_IMAGE     ((IceTEnum)0x0064)
+/* Layered extension: the IceTLayeredDrawCallbackType of icetDrawFrame. */
+#define ICET_LAYERED_DRAW_FUNCTION                    ((IceTEnum)0x0065)
 
 /* State ranges */
 #define ICET_STATE_FRAME_START                        ((IceTEnum)0x0080)
@@ -276,6 +299,9 @@ typedef void (*IceTDrawCallbackType)(const IceTDouble *projection_matrix,
 #define ICET_COLLECT_TIME                             ((IceTEnum)0x00C8)
 #define ICET_TOTAL_DRAW_TIME                          ((IceTEnum)0x00C9)
 #define ICET_BYTES_SENT                               ((IceTEnum)0x00CA)
+/* Layered extension: seconds spent merging fragment lists (blending them
+ * at the end counts as ICET_BLEND_TIME). */
+#define ICET_LAYER_MERGE_TIME                         ((IceTEnum)0x00CB)
 #define ICET_DRAW_START_TIME                          ((IceTEnum)0x00D0)
 #define ICET_DRAW_TIME_ID                             ((IceTEnum)0x00D1)
 #define ICET_SUBFUNC_START_TIME                       ((IceTEnum)0x00D2)
@@ -484,6 +510,9 @@ ICET_EXPORT const char *icetGetSingleImageStrategyName(void);
 ICET_EXPORT void icetCompositeOrder(const IceTInt *process_ranks);
 
 ICET_EXPORT void icetDrawCallback(IceTDrawCallbackType callback);
+/* Layered extension: while set (not NULL), icetDrawFrame renders layered
+ * images through this callback instead of the one above. */
+ICET_EXPORT void icetLayeredDrawCallback(IceTLayeredDrawCallbackType callback);
 
 /* Ranks holding the same geometry (this rank among them) share the
  * rendering of it.  The Color form is collective: ranks passing the same
@@ -512,6 +541,29 @@ ICET_EXPORT IceTImage icetCompositeImage(const IceTVoid *color_buffer,
                                          const IceTDouble *projection_matrix,
                                          const IceTDouble *modelview_matrix,
                                          const IceTFloat *background_color);
+/* Collective.  Composites layered images (doc/layered.md): every pixel of
+ * the global viewport has num_layers fragments, pixel p's layer l at
+ * element p*num_layers + l of both buffers, active fragments (alpha != 0)
+ * first and front to back.  num_layers may differ per rank; 0 with NULL
+ * buffers contributes nothing.  The display rank gets every fragment
+ * blended back to front over background_color. */
+ICET_EXPORT IceTImage icetCompositeLayeredImage(
+                                        const IceTVoid *color_buffer,
+                                        const IceTVoid *depth_buffer,
+                                        IceTInt num_layers,
+                                        const IceTInt *valid_pixels_viewport,
+                                        const IceTDouble *projection_matrix,
+                                        const IceTDouble *modelview_matrix,
+                                        const IceTFloat *background_color);
+/* The published fork's name for the same call. */
+ICET_EXPORT IceTImage icetCompositeImageLayered(
+                                        const IceTVoid *color_buffer,
+                                        const IceTVoid *depth_buffer,
+                                        IceTInt num_layers,
+                                        const IceTInt *valid_pixels_viewport,
+                                        const IceTDouble *projection_matrix,
+                                        const IceTDouble *modelview_matrix,
+                                        const IceTFloat *background_color);
 
 #ifdef __cplusplus
 }
