@@ -99,5 +99,7 @@ int th_rng_range(th_rng *rng, int lo, int hi);
 #define TH_COLOR(f) icetSetColorFormat(ICET_IMAGE_COLOR_##f)
 #define TH_DEPTH(f) icetSetDepthFormat(ICET_IMAGE_DEPTH_##f)
 #define TH_MODE(m)  icetCompositeMode(ICET_COMPOSITE_MODE_##m)
+#define TH_SINGLE_IMAGE(s) \
+    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_##s)
 
 #endif /* ICET_TEST_HARNESS_H */

@@ -39,7 +39,7 @@ static void run(IceTEnum mode, IceTEnum color_format, int correct,
     if (ranks > 1) icetAddTile(9, 0, 5, height, 1);
     bh_use_mode(mode);
     icetSetColorFormat(color_format);
-    if (correct) icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
+    if (correct) icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
     bh_pixel_projection(&scene);
     for (r = 0; r < ranks; r++) {
         bh_default_look(&scene, r, mode == ICET_COMPOSITE_MODE_BLEND);

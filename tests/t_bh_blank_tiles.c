@@ -45,7 +45,7 @@ static void run(int n, IceTEnum mode, int no_bounds)
     }
     bh_use_mode(mode);
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
-        icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
+        icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
     }
     bh_pixel_projection(&scene);
     for (r = 0; r < ranks; r++) {

@@ -75,7 +75,7 @@ static void check_render_empty(void)
     icetResetTiles();
     icetAddTile(0, 0, 31, 17, 0);
     bh_use_mode(ICET_COMPOSITE_MODE_BLEND);
-    icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
+    icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
     /* Identity matrices: object space is global NDC; x 5..6 is far
      * right of the display. */
     icetBoundingBoxd(5.0, 6.0, -0.5, 0.5, -0.5, 0.5);

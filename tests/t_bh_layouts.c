@@ -198,7 +198,7 @@ static void run_layout(unsigned long long seed)
     }
     make_layout(&rng, ranks, &L, &scene);
     bh_use_mode(L.mode);
-    if (L.correct) icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
+    if (L.correct) icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
     if (!L.floating) icetDisable(ICET_FLOATING_VIEWPORT);
     if (L.render_empty) icetEnable(ICET_RENDER_EMPTY_IMAGES);
     if (!L.interlace) icetDisable(ICET_INTERLACE_IMAGES);

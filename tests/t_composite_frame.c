@@ -233,8 +233,8 @@ static void run_case(const frame_case *c)
                                             : ICET_COMPOSITE_MODE_Z_BUFFER);
     icetSetColorFormat(c->color_format);
     icetSetDepthFormat(dformat);
-    if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
-    else icetDisable(ICET_CORRECT_COLORED_BACKGROUND);
+    if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
+    else icetDisable(ICET_CORRECT_COLORED_BACKGROUND); /* result only */
     if (c->collect) icetEnable(ICET_COLLECT_IMAGES);
     else icetDisable(ICET_COLLECT_IMAGES);
     icetResetTiles();

@@ -228,7 +228,7 @@ static void check_strategies(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_ENUM);
     icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &e);
     TH_CHECK_INT(e, ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING);
-    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    TH_SINGLE_IMAGE(AUTOMATIC);
     icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
     th_config_end();
 }
@@ -472,7 +472,7 @@ static void check_composite_errors(void)
     TH_CHECK_INT(get_int(ICET_BACKGROUND_COLOR_WORD), 0);
     icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &flag);
     TH_CHECK_INT(flag, ICET_FALSE);
-    icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
+    icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
     image = icetCompositeImage(color, NULL, NULL, NULL, NULL, bg);
     icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &flag);
     TH_CHECK_INT(flag, ICET_TRUE);
@@ -481,7 +481,7 @@ static void check_composite_errors(void)
         TH_CHECK(memcmp(c, bytes, 4) == 0, "corrected background");
     }
     (void)image;
-    icetDisable(ICET_CORRECT_COLORED_BACKGROUND);
+    icetDisable(ICET_CORRECT_COLORED_BACKGROUND); /* result only */
     TH_MODE(Z_BUFFER);
     TH_DEPTH(FLOAT);
 

@@ -120,7 +120,7 @@ static int inside(const int vp[4], int x, int y)
 static void raw_color(IceTEnum format, const double c[4], unsigned char *out)
 {
     int ch;
-    if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
         for (ch = 0; ch < 4; ch++) out[ch] = ref_to_ubyte(c[ch]);
     } else {
         float f[4];
@@ -237,7 +237,7 @@ static void float_model(IceTEnum format, unsigned char *cols, float *deps,
     for (ch = 0; ch < 4; ch++) acc[ch] = bg[ch];
     for (i = n - 1; i >= 0; i--) {
         float f[4], keep;
-        if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
             for (ch = 0; ch < 4; ch++) f[ch] = (float)cols[cb*i + ch]/255.0f;
         } else {
             memcpy(f, cols + cb*i, 16);
@@ -248,7 +248,7 @@ static void float_model(IceTEnum format, unsigned char *cols, float *deps,
             acc[ch] = f[ch] + t;
         }
     }
-    if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
         for (ch = 0; ch < 4; ch++) {
             volatile float s = acc[ch]*255.0f;
             float v = s + 0.5f;
@@ -319,9 +319,9 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
     layers = make_buffers(c, px, rank, &color, &depth);
     viewport_of(c, rank, vp);
     for (s = 0; s < 4; s++) bg[s] = c->colored_bg ? bg_colored[s] : 0.0f;
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    TH_MODE(BLEND);
     icetSetColorFormat(c->color_format);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     /* Depth is part of the result only without ONE_BUFFER (default on). */
     icetDisable(ICET_COMPOSITE_ONE_BUFFER);
     if (c->interlace) icetEnable(ICET_INTERLACE_IMAGES);
@@ -402,13 +402,13 @@ static void known_values(void)
             depth[2*p] = 0.2f; depth[2*p + 1] = 0.4f;
         }
     }
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_MODE(BLEND);
+    TH_COLOR(RGBA_FLOAT);
+    TH_DEPTH(FLOAT);
     icetResetTiles();
     icetAddTile(0, 0, 4, 1, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    TH_SINGLE_IMAGE(AUTOMATIC);
     image = icetCompositeLayeredImage(layers ? color : NULL,
                                       layers ? depth : NULL, layers, NULL,
                                       NULL, NULL, zero);
@@ -434,9 +434,9 @@ static void errors(void)
     int l;
     th_config("layered errors: layer count, overflow, formats, strategy");
     icetDiagnostics(ICET_DIAG_OFF);
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_MODE(BLEND);
+    TH_COLOR(RGBA_FLOAT);
+    TH_DEPTH(FLOAT);
     icetResetTiles();
     icetAddTile(0, 0, 1, 1, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
@@ -471,7 +471,7 @@ static void errors(void)
     TH_CHECK_ICET_ERROR(rank == 0 ? ICET_INVALID_VALUE : ICET_NO_ERROR);
     depth[0] = 0.0f;
 
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGB_FLOAT);
+    TH_COLOR(RGB_FLOAT);
     image = icetCompositeLayeredImage(color, depth, 1, NULL, NULL, NULL,
                                       zero);
     TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
@@ -519,14 +519,14 @@ static void draw_frame_case(void)
     draw_layers = make_buffers(&c, px, rank, &color, &depth);
     draw_color = color;
     draw_depth = depth;
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    TH_MODE(BLEND);
     icetSetColorFormat(c.color_format);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     icetDisable(ICET_COMPOSITE_ONE_BUFFER);
     icetResetTiles();
     icetAddTile(0, 0, c.width, c.height, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    TH_SINGLE_IMAGE(AUTOMATIC);
     image = icetCompositeLayeredImage(color, depth, draw_layers, NULL, NULL,
                                       NULL, bg_colored);
     if (rank == 0 && !icetImageIsNull(image)) {
@@ -563,20 +563,20 @@ static int one_pixel(IceTEnum format, const void *color, const float *depth,
     const int rank = th_rank();
     IceTImage image;
     int ch;
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    TH_MODE(BLEND);
     icetSetColorFormat(format);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     icetResetTiles();
     icetAddTile(0, 0, 1, 1, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    TH_SINGLE_IMAGE(AUTOMATIC);
     image = icetCompositeLayeredImage(rank == 0 ? color : NULL,
                                       rank == 0 ? depth : NULL,
                                       rank == 0 ? n : 0, NULL, NULL, NULL,
                                       bg);
     if (rank != 0 || icetImageIsNull(image)) return rank != 0;
     for (ch = 0; ch < 4; ch++) {
-        if (format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
             out[ch] = icetImageGetColorcub(image)[ch]/255.0;
         } else {
             out[ch] = icetImageGetColorcf(image)[ch];
@@ -661,14 +661,14 @@ static void z_buffer_mode(void)
     color[1][0] = 1.0f; color[1][1] = 1.0f; color[1][2] = 1.0f;
     color[1][3] = 1.0f;
     depth[1] = 0.99f;
-    icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_MODE(Z_BUFFER);
+    TH_COLOR(RGBA_FLOAT);
+    TH_DEPTH(FLOAT);
     icetEnable(ICET_COMPOSITE_ONE_BUFFER);
     icetResetTiles();
     icetAddTile(0, 0, 1, 1, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+    TH_SINGLE_IMAGE(AUTOMATIC);
     image = icetCompositeLayeredImage(color, depth, 2, NULL, NULL, NULL,
                                       zero);
     TH_CHECK_NO_ICET_ERROR();
@@ -679,7 +679,7 @@ static void z_buffer_mode(void)
                  (float)n/16.0f);
         TH_CHECK_INT(icetImageGetDepthFormat(image), ICET_IMAGE_DEPTH_NONE);
     }
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    TH_MODE(BLEND);
     th_config_end();
 }
 

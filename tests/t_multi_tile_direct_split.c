@@ -443,8 +443,8 @@ static void run_case(mt_case *c)
     if (c->strategy == ICET_STRATEGY_SPLIT || !c->ordered) {
         random_order(&rng, n, order, 0);
     }
-    if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
-    else icetDisable(ICET_CORRECT_COLORED_BACKGROUND);
+    if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
+    else icetDisable(ICET_CORRECT_COLORED_BACKGROUND); /* result only */
     if (c->collect) icetEnable(ICET_COLLECT_IMAGES);
     else icetDisable(ICET_COLLECT_IMAGES);
     icetResetTiles();

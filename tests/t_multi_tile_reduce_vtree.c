@@ -528,8 +528,8 @@ static void set_state(const mt_case *c, const layout *l, const int *order)
     icetSetColorFormat(c->color_format);
     icetSetDepthFormat(c->mode == MODE_BLEND ? ICET_IMAGE_DEPTH_NONE
                                              : ICET_IMAGE_DEPTH_FLOAT);
-    if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND);
-    else icetDisable(ICET_CORRECT_COLORED_BACKGROUND);
+    if (c->bg == BG_CORRECTED) icetEnable(ICET_CORRECT_COLORED_BACKGROUND); /* blend under bg */
+    else icetDisable(ICET_CORRECT_COLORED_BACKGROUND); /* result only */
     if (c->collect) icetEnable(ICET_COLLECT_IMAGES);
     else icetDisable(ICET_COLLECT_IMAGES);
     if (c->one_buffer) icetEnable(ICET_COMPOSITE_ONE_BUFFER);
@@ -723,7 +723,7 @@ int t_multi_tile_reduce_vtree(void)
     }
     /* Rendering through the callback: tile and floating windows, empty
      * tiles rendered or not. */
-    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_RADIXK);
+    TH_SINGLE_IMAGE(RADIXK);
     for (f = 0; f < 2; f++) {
         th_config("%s draw callback", f ? "vtree" : "reduce");
         for (shape = 0; shape < NUM_SHAPES; shape++) {

@@ -21,87 +21,87 @@ void icetDrawCallback(IceTDrawCallbackType callback)
     icetStateSetPointer(ICET_DRAW_FUNCTION, (const IceTVoid *)callback);
 }
 
-void icetStrategy(IceTEnum strategy)
+void icetStrategy(IceTEnum which)
 {
-    if (!icetStrategyValid(strategy)) {
+    if (!icetStrategyValid(which)) {
         icetRaiseError(ICET_INVALID_ENUM,
                        "Strategy 0x%X is not a strategy or is not"
-                       " implemented yet.", (unsigned)strategy);
+                       " implemented yet.", (unsigned)which);
         return;
     }
-    icetStateSetInteger(ICET_STRATEGY, (IceTInt)strategy);
+    icetStateSetInteger(ICET_STRATEGY, (IceTInt)which);
     icetStateSetBoolean(ICET_STRATEGY_SUPPORTS_ORDERING,
-                        icetStrategySupportsOrdering(strategy));
+                        icetStrategySupportsOrdering(which));
 }
 
 const char *icetGetStrategyName(void)
 {
-    IceTEnum strategy = 0;
-    icetGetEnumv(ICET_STRATEGY, &strategy);
-    if (!icetStrategyValid(strategy)) {
+    IceTEnum which = 0;
+    icetGetEnumv(ICET_STRATEGY, &which);
+    if (!icetStrategyValid(which)) {
         icetRaiseError(ICET_INVALID_ENUM, "Strategy not defined.");
         return NULL;
     }
-    return icetStrategyNameFromEnum(strategy);
+    return icetStrategyNameFromEnum(which);
 }
 
 void
-icetSingleImageStrategy(IceTEnum strategy)
+icetSingleImageStrategy(IceTEnum which)
 {
-    if (!icetSingleImageStrategyValid(strategy)) {
+    if (!icetSingleImageStrategyValid(which)) {
         icetRaiseError(ICET_INVALID_ENUM,
                        "Invalid single image strategy 0x%X.",
-                       (unsigned)strategy);
+                       (unsigned)which);
         return;
     }
-    icetStateSetInteger(ICET_SINGLE_IMAGE_STRATEGY, (IceTInt)strategy);
+    icetStateSetInteger(ICET_SINGLE_IMAGE_STRATEGY, (IceTInt)which);
 }
 
 const char *
 icetGetSingleImageStrategyName(void)
 {
-    IceTEnum strategy = 0;
-    icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &strategy);
-    return icetSingleImageStrategyNameFromEnum(strategy);
+    IceTEnum which = 0;
+    icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &which);
+    return icetSingleImageStrategyNameFromEnum(which);
 }
 
 void
 icetCompositeOrder(const IceTInt *process_ranks)
 {
-    IceTInt num_proc = 0;
+    IceTInt rank_count = 0;
     IceTInt *inverse;
     IceTInt i;
 
-    icetGetIntegerv(ICET_NUM_PROCESSES, &num_proc);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &rank_count);
     if (process_ranks == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "icetCompositeOrder: NULL ranks.");
         return;
     }
-    if (num_proc < 1) return;
+    if (rank_count < 1) return;
     /* Built aside and stored only if the list is a permutation, so a bad
      * list changes nothing. */
-    inverse = malloc(sizeof(IceTInt)*(size_t)num_proc);
+    inverse = malloc(sizeof(IceTInt)*(size_t)rank_count);
     if (inverse == NULL) {
         icetRaiseError(ICET_OUT_OF_MEMORY,
                        "icetCompositeOrder: no memory for %d ranks.",
-                       (int)num_proc);
+                       (int)rank_count);
         return;
     }
-    for (i = 0; i < num_proc; i++) inverse[i] = -1;
-    for (i = 0; i < num_proc; i++) {
+    for (i = 0; i < rank_count; i++) inverse[i] = -1;
+    for (i = 0; i < rank_count; i++) {
         IceTInt rank = process_ranks[i];
-        if (rank < 0 || rank >= num_proc || inverse[rank] != -1) {
+        if (rank < 0 || rank >= rank_count || inverse[rank] != -1) {
             icetRaiseError(ICET_INVALID_VALUE,
                            "icetCompositeOrder: entry %d is %d; the order"
                            " must list each of the %d ranks once.",
-                           (int)i, (int)rank, (int)num_proc);
+                           (int)i, (int)rank, (int)rank_count);
             free(inverse);
             return;
         }
         inverse[rank] = i;
     }
-    icetStateSetIntegerv(ICET_COMPOSITE_ORDER, num_proc, process_ranks);
-    icetStateSetIntegerv(ICET_PROCESS_ORDERS, num_proc, inverse);
+    icetStateSetIntegerv(ICET_COMPOSITE_ORDER, rank_count, process_ranks);
+    icetStateSetIntegerv(ICET_PROCESS_ORDERS, rank_count, inverse);
     free(inverse);
 }
 
@@ -188,7 +188,8 @@ icetBoundingBoxf(IceTFloat x_min, IceTFloat x_max,
                       IceTFloat y_min, IceTFloat y_max,
                       IceTFloat z_min, IceTFloat z_max)
 {
-    icetBoundingBoxd(x_min, x_max, y_min, y_max, z_min, z_max);
+    icetBoundingBoxd(x_min, x_max, y_min, y_max,
+                     z_min, z_max);
 }
 
 /* ---- Data replication ---------------------------------------------------- */

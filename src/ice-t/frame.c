@@ -36,7 +36,7 @@ static IceTInt get_int(IceTEnum pname)
 static IceTBoolean frame_allowed(const char *who)
 {
     IceTBoolean drawing = ICET_FALSE;
-    IceTEnum strategy = 0, mode = 0, depth_format = 0;
+    IceTEnum strategy = 0, mode = 0, dformat = 0;
 
     icetGetBooleanv(ICET_IS_DRAWING_FRAME, &drawing);
     if (drawing) {
@@ -54,9 +54,9 @@ static IceTBoolean frame_allowed(const char *who)
         return ICET_FALSE;
     }
     icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
-    icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);
+    icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
     if (mode == ICET_COMPOSITE_MODE_Z_BUFFER
-        && depth_format == ICET_IMAGE_DEPTH_NONE) {
+        && dformat == ICET_IMAGE_DEPTH_NONE) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s: Z buffer compositing needs a depth format.", who);
         return ICET_FALSE;
@@ -272,17 +272,17 @@ icetCompositeImage(const IceTVoid *color_buffer,
                              const IceTDouble *modelview_matrix,
                              const IceTFloat *background_color)
 {
-    IceTEnum color_format = 0, depth_format = 0;
+    IceTEnum cformat = 0, dformat = 0;
     IceTInt global[4] = { 0, 0, 0, 0 };
     IceTInt buffer_rect[4];
     IceTInt valid[4];
     IceTImage buffers;
 
     if (!frame_allowed("icetCompositeImage")) return icetImageNull();
-    icetGetEnumv(ICET_COLOR_FORMAT, &color_format);
-    icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);
-    if ((color_format != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
-        || (depth_format != ICET_IMAGE_DEPTH_NONE && depth_buffer == NULL)) {
+    icetGetEnumv(ICET_COLOR_FORMAT, &cformat);
+    icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
+    if ((cformat != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
+        || (dformat != ICET_IMAGE_DEPTH_NONE && depth_buffer == NULL)) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "icetCompositeImage: a buffer is needed for every"
                        " format that is not NONE (colour %p, depth %p).",
