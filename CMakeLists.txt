@@ -139,14 +139,6 @@ if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
   add_subdirectory(tests/consumer)
 endif()
 
-# Benchmark of layered compositing (tools/bench).
-if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
-  option(ICET_BUILD_BENCH "Build tools/bench (layered_bench)" ON)
-endif()
-if(ICET_USE_MPI AND ICET_BUILD_BENCH)
-  add_subdirectory(tools/bench)
-endif()
-
 # The main job (a picture from 4 ranks); needs MPI and libpng.  Not part of
 # IceT as a subproject of another project.
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
