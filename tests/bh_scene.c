@@ -490,7 +490,7 @@ int bh_frame(bh_scene *s, const bh_expect *e, const char *what)
     }
     ok &= TH_CHECK(s->bad_calls == 0, "%s: %d callbacks with a wrong"
                    " modelview or readback viewport", what, s->bad_calls);
-    if (icetIsEnabled(ICET_COLLECT_IMAGES)) {
+    if (icetIsEnabled(ICET_COLLECT_IMAGES)) { /* whole tiles */
         if (bh_my_tile(viewport) >= 0) {
             ok &= bh_check_image(s, e, viewport, image, what);
         }

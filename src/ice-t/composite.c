@@ -174,33 +174,8 @@
        + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
 /* Whole stretches only: the composite takes k = the rest of a run, or
  * walks (a stretch shorter than the run's rest). */
-static void icetLayeredTake(const IceTSparseCursor *c, IceTSizeType k,
-                            IceTSizeType *bytes, IceTSizeType *frags)
-{
-    IceTSizeType i, f = 0, b = 0;
-    if (k == c->active_left) {
-        *bytes = k*ICET_LAYER_COUNT_BYTES + c->frags_left*c->unit;
-        *frags = c->frags_left;
-        return;
-    }
-    if (c->frags_left == c->active_left) {
-        /* Every active pixel has a fragment, so here each has exactly
-         * one (1-layer images): records of one size. */
-        *bytes = k*(ICET_LAYER_COUNT_BYTES + c->unit);
-        *frags = k;
-        return;
-    }
-    for (i = 0; i < k; i++) {
-        IceTSizeType n = icetLoadLayerCount(c->pos + b);
-        if (n > c->frags_left - f) n = c->frags_left - f;
-        f += n;
-        b += ICET_LAYER_COUNT_BYTES + n*c->unit;
-    }
-    *bytes = b;
-    *frags = f;
-}
 #define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
-    icetLayeredTake((c), (k), &(bytes), &(frags))
+    icetLayeredSkipRecords((c), (k), &(bytes), &(frags))
 #include "split_body.h"
 
 static IceTBoolean icet_layer_overflow = ICET_FALSE;

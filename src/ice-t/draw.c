@@ -30,8 +30,8 @@ void icetStrategy(IceTEnum which)
         return;
     }
     icetStateSetInteger(ICET_STRATEGY, (IceTInt)which);
-    icetStateSetBoolean(ICET_STRATEGY_SUPPORTS_ORDERING,
-                        icetStrategySupportsOrdering(which));
+    /* Read back by the frame to decide whether ordering applies. */
+    icetStateSetBoolean(ICET_STRATEGY_SUPPORTS_ORDERING, icetStrategySupportsOrdering(which));
 }
 
 const char *icetGetStrategyName(void)
@@ -118,8 +118,9 @@ static IceTDouble read_component(const IceTByte *p, IceTEnum type)
 }
 
 void
-icetBoundingVertices(IceTInt size, IceTEnum type, IceTSizeType stride,
-                          IceTSizeType count, const IceTVoid *pointer)
+icetBoundingVertices(IceTInt size, IceTEnum type,
+                     IceTSizeType stride, IceTSizeType count,
+                     const IceTVoid *pointer)
 {
     IceTSizeType type_size;
     IceTDouble *verts;

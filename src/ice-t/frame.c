@@ -82,7 +82,7 @@ static void store_matrices(const IceTDouble *projection,
                          "Bounds cannot be projected without both matrices;"
                          " they are cleared.");
         icetStateAllocateDouble(ICET_GEOMETRY_BOUNDS, 0);
-        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, 0);
+        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, 0); /* whole display */
     }
     icetStateSetDoublev(ICET_PROJECTION_MATRIX, 16,
                         projection != NULL ? projection : identity);
@@ -121,13 +121,14 @@ static void store_background(const IceTFloat *requested)
         IceTBoolean colored = color[0] != 0.0f || color[1] != 0.0f
                            || color[2] != 0.0f || color[3] != 0.0f;
         icetStateSetFloatv(ICET_BACKGROUND_COLOR, 4, transparent);
-        icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, 0);
+        icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, 0); /* blend over 0 */
         icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION,
             colored && icetIsEnabled(ICET_CORRECT_COLORED_BACKGROUND));
     } else {
         icetStateSetFloatv(ICET_BACKGROUND_COLOR, 4, color);
         icetStateSetInteger(ICET_BACKGROUND_COLOR_WORD, word);
-        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION, ICET_FALSE);
+        /* Z_BUFFER: empty pixels take the colour directly. */
+        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION, ICET_FALSE); /* never */
     }
 }
 
@@ -182,13 +183,14 @@ static IceTImage run_strategy(void)
     IceTImage image;
 
     icetGetEnumv(ICET_STRATEGY, &strategy);
-    icetStateSetInteger(ICET_VALID_PIXELS_TILE, -1);
-    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, 0);
-    icetStateSetInteger(ICET_VALID_PIXELS_NUM, 0);
+    /* Nothing valid until the strategy says which tile this rank holds. */
+    icetStateSetInteger(ICET_VALID_PIXELS_TILE, -1 /* no tile */);
+    icetStateSetInteger(ICET_VALID_PIXELS_OFFSET, 0 /* first pixel */);
+    icetStateSetInteger(ICET_VALID_PIXELS_NUM, 0 /* pixel count */);
 
     icetStateSetBoolean(ICET_IS_DRAWING_FRAME, ICET_TRUE);
     image = icetInvokeStrategy(strategy);
-    icetStateSetBoolean(ICET_IS_DRAWING_FRAME, ICET_FALSE);
+    icetStateSetBoolean(ICET_IS_DRAWING_FRAME, ICET_FALSE); /* state may change */
 
     if (!icetImageIsNull(image) && tile >= 0
         && get_int(ICET_VALID_PIXELS_TILE) == tile) {
@@ -254,8 +256,8 @@ icetDrawFrame(const IceTDouble *projection_matrix,
         return icetImageNull();
     }
     begin_frame(projection_matrix, modelview_matrix, background_color);
-    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_FALSE);
-    icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
+    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_FALSE); /* the callback draws */
+    icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL); /* set per render */
     icetFrameLayeredDrawBegin();
     {
         IceTImage image = draw_frame(NULL);
@@ -300,7 +302,7 @@ icetCompositeImage(const IceTVoid *color_buffer,
 
     begin_frame(projection_matrix, modelview_matrix, background_color);
     icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
-    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE);
+    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE); /* caller's buffers */
     buffers = icetFrameCallerBuffers(global[2], global[3], color_buffer,
                                      depth_buffer);
     if (icetImageIsNull(buffers)) {
@@ -320,7 +322,7 @@ icetCompositeImage(const IceTVoid *color_buffer,
         valid[0] += global[0];
         valid[1] += global[1];
     } else {
-        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL);
+        icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL); /* all valid */
     }
     return draw_frame(valid_pixels_viewport != NULL ? valid : NULL);
 }

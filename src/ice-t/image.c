@@ -15,10 +15,10 @@
 
 #define SIZE_TYPE_MAX ((IceTInt64)0x7FFFFFFF)
 
-void icetImageStateFormats(IceTEnum *color_format, IceTEnum *depth_format)
+/* An unknown format raises ICET_INVALID_ENUM and counts as NONE, as
+ * icetImageAssignBuffer stamps. */
+static void check_formats(IceTEnum *color_format, IceTEnum *depth_format)
 {
-    icetGetEnumv(ICET_COLOR_FORMAT, color_format);
-    icetGetEnumv(ICET_DEPTH_FORMAT, depth_format);
     if (!icetColorFormatValid(*color_format)) {
         icetRaiseError(ICET_INVALID_ENUM, "Invalid colour format 0x%X.",
                        (unsigned)*color_format);
@@ -29,6 +29,13 @@ void icetImageStateFormats(IceTEnum *color_format, IceTEnum *depth_format)
                        (unsigned)*depth_format);
         *depth_format = ICET_IMAGE_DEPTH_NONE;
     }
+}
+
+void icetImageStateFormats(IceTEnum *color_format, IceTEnum *depth_format)
+{
+    icetGetEnumv(ICET_COLOR_FORMAT, color_format);
+    icetGetEnumv(ICET_DEPTH_FORMAT, depth_format);
+    check_formats(color_format, depth_format);
 }
 
 /* Bytes of an inline image; formats must be valid. */
@@ -265,6 +272,20 @@ icetImageGetDepthcf(const IceTImage image)
 
 /* ---- Buffers ------------------------------------------------------------ */
 
+IceTBoolean icetImageSizeArgsValid(IceTEnum *color_format,
+                                   IceTEnum *depth_format,
+                                   IceTSizeType width,
+                                   IceTSizeType height)
+{
+    check_formats(color_format, depth_format);
+    if (!dimensions_valid(width, height)) {
+        icetRaiseError(ICET_INVALID_VALUE, "Invalid image size %dx%d.",
+                       (int)width, (int)height);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
 IceTSizeType
 icetImageBufferSizeType(IceTEnum color_format,
                                      IceTEnum depth_format,
@@ -272,20 +293,8 @@ icetImageBufferSizeType(IceTEnum color_format,
                                      IceTSizeType height)
 {
     IceTInt64 bytes;
-    /* An unknown format counts as NONE, as icetImageAssignBuffer stamps. */
-    if (!icetColorFormatValid(color_format)) {
-        icetRaiseError(ICET_INVALID_ENUM, "Invalid colour format 0x%X.",
-                       (unsigned)color_format);
-        color_format = ICET_IMAGE_COLOR_NONE;
-    }
-    if (!icetDepthFormatValid(depth_format)) {
-        icetRaiseError(ICET_INVALID_ENUM, "Invalid depth format 0x%X.",
-                       (unsigned)depth_format);
-        depth_format = ICET_IMAGE_DEPTH_NONE;
-    }
-    if (!dimensions_valid(width, height)) {
-        icetRaiseError(ICET_INVALID_VALUE, "Invalid image size %dx%d.",
-                       (int)width, (int)height);
+    if (!icetImageSizeArgsValid(&color_format, &depth_format,
+                                width, height)) {
         return 0;
     }
     bytes = image_bytes64(color_format, depth_format,

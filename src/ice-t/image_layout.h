@@ -135,6 +135,14 @@ static inline IceTSizeType icetSparseImageRecordBytes(const IceTInt *header)
 /* ICET_COLOR_FORMAT / ICET_DEPTH_FORMAT of the current context; a value
  * that is not a known format raises ICET_INVALID_ENUM and gives NONE. */
 void icetImageStateFormats(IceTEnum *color_format, IceTEnum *depth_format);
+/* The argument checks of icetImageBufferSizeType and
+ * icetSparseImageBufferSizeType: unknown formats as above (replaced in
+ * place); a negative size or a pixel count past IceTSizeType raises
+ * ICET_INVALID_VALUE and gives ICET_FALSE. */
+IceTBoolean icetImageSizeArgsValid(IceTEnum *color_format,
+                                   IceTEnum *depth_format,
+                                   IceTSizeType width,
+                                   IceTSizeType height);
 
 #define ICET_SPARSE_RUN_HEADER_BYTES \
     ((IceTSizeType)(2*sizeof(IceTRunLengthType)))

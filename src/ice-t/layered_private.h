@@ -61,6 +61,38 @@ static inline void icetStoreLayerCount(IceTByte *p, IceTSizeType n)
     memcpy(p, &v, sizeof(v));
 }
 
+/* Bytes and fragments of the next k records of a layered run (split and
+ * composite).  A whole rest of run comes from the run's fragment total; a
+ * part walks the counts, clamped to that total, so corrupt counts cannot
+ * lead past the run the cursor validated. */
+static inline void icetLayeredSkipRecords(const IceTSparseCursor *c,
+                                          IceTSizeType k,
+                                          IceTSizeType *bytes,
+                                          IceTSizeType *frags)
+{
+    IceTSizeType i, f = 0, b = 0;
+    if (k == c->active_left) {
+        *bytes = k*ICET_LAYER_COUNT_BYTES + c->frags_left*c->unit;
+        *frags = c->frags_left;
+        return;
+    }
+    if (c->frags_left == c->active_left) {
+        /* Every active pixel has a fragment, so here each has exactly
+         * one (1-layer images): records of one size. */
+        *bytes = k*(ICET_LAYER_COUNT_BYTES + c->unit);
+        *frags = k;
+        return;
+    }
+    for (i = 0; i < k; i++) {
+        IceTSizeType n = icetLoadLayerCount(c->pos + b);
+        if (n > c->frags_left - f) n = c->frags_left - f;
+        f += n;
+        b += ICET_LAYER_COUNT_BYTES + n*c->unit;
+    }
+    *bytes = b;
+    *frags = f;
+}
+
 /* Bytes of one fragment of a sparse layered image of this colour format. */
 static inline IceTSizeType icetLayeredFragmentBytes(IceTEnum color_format)
 {

@@ -36,19 +36,8 @@ icetSparseImageBufferSizeType(IceTEnum color_format,
                                            IceTSizeType height)
 {
     IceTInt64 bound;
-    if (!icetColorFormatValid(color_format)) {
-        icetRaiseError(ICET_INVALID_ENUM, "Invalid colour format 0x%X.",
-                       (unsigned)color_format);
-        color_format = ICET_IMAGE_COLOR_NONE;
-    }
-    if (!icetDepthFormatValid(depth_format)) {
-        icetRaiseError(ICET_INVALID_ENUM, "Invalid depth format 0x%X.",
-                       (unsigned)depth_format);
-        depth_format = ICET_IMAGE_DEPTH_NONE;
-    }
-    if (!dimensions_valid(width, height)) {
-        icetRaiseError(ICET_INVALID_VALUE, "Invalid image size %dx%d.",
-                       (int)width, (int)height);
+    if (!icetImageSizeArgsValid(&color_format, &depth_format,
+                                width, height)) {
         return 0;
     }
     if (blend_mode()) depth_format = ICET_IMAGE_DEPTH_NONE;

@@ -15,36 +15,6 @@
 #define ICETS_NAME(x) x##Classic
 #include "split_body.h"
 
-/* Layered: bytes and fragments of the next k records.  A whole rest of
- * run comes from the run's fragment total; a part walks the counts
- * (clamped to that total, so corrupt counts cannot lead past the run the
- * cursor validated). */
-static void icetLayeredSkip(const IceTSparseCursor *c, IceTSizeType k,
-                            IceTSizeType *bytes, IceTSizeType *frags)
-{
-    IceTSizeType i, f = 0, b = 0;
-    if (k == c->active_left) {
-        *bytes = k*ICET_LAYER_COUNT_BYTES + c->frags_left*c->unit;
-        *frags = c->frags_left;
-        return;
-    }
-    if (c->frags_left == c->active_left) {
-        /* Every active pixel has a fragment, so here each has exactly
-         * one (1-layer images): records of one size. */
-        *bytes = k*(ICET_LAYER_COUNT_BYTES + c->unit);
-        *frags = k;
-        return;
-    }
-    for (i = 0; i < k; i++) {
-        IceTSizeType n = icetLoadLayerCount(c->pos + b);
-        if (n > c->frags_left - f) n = c->frags_left - f;
-        f += n;
-        b += ICET_LAYER_COUNT_BYTES + n*c->unit;
-    }
-    *bytes = b;
-    *frags = f;
-}
-
 #define ICETS_NAME(x) x##Layered
 #define ICETS_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
 #define ICETS_READ_RUN_EXTRA(p, c) \
@@ -55,7 +25,7 @@ static void icetLayeredSkip(const IceTSparseCursor *c, IceTSizeType k,
      : (IceTInt64)(active)*ICET_LAYER_COUNT_BYTES                            \
        + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
 #define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
-    icetLayeredSkip((c), (k), &(bytes), &(frags))
+    icetLayeredSkipRecords((c), (k), &(bytes), &(frags))
 #include "split_body.h"
 
 /* ---- Helpers ------------------------------------------------------------ */

@@ -197,7 +197,7 @@ static IceTImage render_tile(const tile_info *info,
     }
     shift_viewport(info->region, window[0], window[1], source_viewport);
     if (floating && already_rendered(window)) {
-        return icetRetrieveStateImage(ICET_RENDER_BUFFER);
+        return icetRetrieveStateImage(ICET_RENDER_BUFFER); /* already drawn */
     }
 
     if (icetFrameLayeredCallback() != NULL) {

@@ -34,10 +34,6 @@
 #define DIRECT_CHAIN_BUF_B  ICET_STRATEGY_BUFFER_6
 #define DIRECT_ORDER_BUF    ICET_STRATEGY_BUFFER_7
 
-/* Sent in place of an image that could not be made, so that the display
- * rank still gets its message (and rejects it) instead of waiting. */
-static const IceTInt no_image[8] = { 0 };
-
 typedef struct {
     IceTInt num_tiles, num_proc, rank;
     const IceTInt *viewports;      /* x, y, w, h per tile */
@@ -114,13 +110,9 @@ static IceTInt post_sends(const direct_frame *f, IceTCommRequest *requests,
         if (display == f->rank) {
             *own = icetSparseImageIsNull(copy)
                  ? icetStrategyClearedImage(width, height) : copy;
-        } else if (!icetSparseImageIsNull(copy)) {
-            requests[num_requests++] =
-                icetTileSendImage(copy, display, ICET_DIRECT_TAG);
         } else {
             requests[num_requests++] =
-                icetCommIsend(no_image, (IceTSizeType)sizeof(no_image),
-                              ICET_BYTE, display, ICET_DIRECT_TAG);
+                icetTileSendOrPlaceholder(copy, display, ICET_DIRECT_TAG);
         }
     }
     return num_requests;

@@ -33,12 +33,10 @@ IceTBoolean
 icetSingleImageStrategySupportsLayeredImages(IceTEnum strategy)
 {
     switch (strategy) {
-      case ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC:
-      case ICET_SINGLE_IMAGE_STRATEGY_BSWAP:
-      case ICET_SINGLE_IMAGE_STRATEGY_TREE:
-      case ICET_SINGLE_IMAGE_STRATEGY_RADIXK:
-      case ICET_SINGLE_IMAGE_STRATEGY_RADIXKR:
-      case ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING:
+      /* All of them: every merge goes through the one composite call. */
+      case ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC: case ICET_SINGLE_IMAGE_STRATEGY_BSWAP:
+      case ICET_SINGLE_IMAGE_STRATEGY_TREE: case ICET_SINGLE_IMAGE_STRATEGY_RADIXK:
+      case ICET_SINGLE_IMAGE_STRATEGY_RADIXKR: case ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING:
         return ICET_TRUE;
       default:
         icetRaiseError(ICET_INVALID_ENUM,

@@ -52,7 +52,7 @@ IceTImage icetSequentialCompose(void)
     IceTBoolean correct = ICET_FALSE;
     const IceTInt *group;
     const IceTInt *tiles;
-    const IceTInt *display_nodes;
+    const IceTInt *displays;
     IceTImage result = icetImageNull();
     IceTInt tile;
 
@@ -64,19 +64,19 @@ IceTImage icetSequentialCompose(void)
     group = compose_group(rank_count);
     if (group == NULL) return result;
     if (!collect && tile_count > 1) {
-        icetRaiseWarning(ICET_INVALID_OPERATION,
-                         "The sequential strategy collects the images of"
+        icetRaiseWarning(ICET_INVALID_OPERATION, "The sequential strategy"
+                         " collects the images of"
                          " several tiles even without ICET_COLLECT_IMAGES.");
         collect = ICET_TRUE;
     }
     tiles = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
-    display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    displays = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
     icetTileSetValidPixels(-1, 0, 0);
 
     for (tile = 0; tile < tile_count; tile++) {
         const IceTInt width = tiles[4*tile + 2];
         const IceTInt height = tiles[4*tile + 3];
-        const IceTInt display = display_nodes[tile];
+        const IceTInt display = displays[tile];
         IceTInt dest = icetFindRankInGroup(group, rank_count, display);
         IceTSparseImage input = icetGetCompressedTileImage(tile);
         IceTSparseImage piece;

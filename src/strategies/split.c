@@ -38,9 +38,6 @@
 #define SPLIT_PARTS_BUF     ICET_STRATEGY_BUFFER_8
 #define SPLIT_OFFSETS_BUF   ICET_STRATEGY_BUFFER_9
 
-/* Sent in place of a piece that could not be made (see direct.c). */
-static const IceTInt no_image[8] = { 0 };
-
 typedef struct {
     IceTInt num_tiles, num_proc, rank;
     const IceTInt *viewports;      /* x, y, w, h per tile */
@@ -292,13 +289,9 @@ static IceTInt post_pieces(const split_frame *f, IceTCommRequest *requests,
                                                  : icetSparseImageNull();
             if (owner == f->rank) {
                 *own = part;
-            } else if (!icetSparseImageIsNull(part)) {
-                requests[num_requests++] =
-                    icetTileSendImage(part, owner, ICET_SPLIT_PIECE_TAG);
             } else {
-                requests[num_requests++] =
-                    icetCommIsend(no_image, (IceTSizeType)sizeof(no_image),
-                                  ICET_BYTE, owner, ICET_SPLIT_PIECE_TAG);
+                requests[num_requests++] = icetTileSendOrPlaceholder(
+                    part, owner, ICET_SPLIT_PIECE_TAG);
             }
         }
     }

@@ -24,6 +24,19 @@ IceTCommRequest icetTileSendImage(IceTSparseImage image, int dest, int tag)
     return icetCommIsend(buffer, size, ICET_BYTE, dest, tag);
 }
 
+/* Too short to be an image, so the receiver rejects it. */
+static const IceTInt no_image[8] = { 0 };
+
+IceTCommRequest icetTileSendOrPlaceholder(IceTSparseImage image, int dest,
+                                          int tag)
+{
+    if (icetSparseImageIsNull(image)) {
+        return icetCommIsend(no_image, (IceTSizeType)sizeof(no_image),
+                             ICET_BYTE, dest, tag);
+    }
+    return icetTileSendImage(image, dest, tag);
+}
+
 /* The header must describe an image of the expected size in the current
  * formats that fits the bytes we could receive, before anyone reads runs
  * from it. */

@@ -27,6 +27,12 @@
  * raises an error and posts nothing (the request stays null). */
 IceTCommRequest icetTileSendImage(IceTSparseImage image, int dest, int tag);
 
+/* As icetTileSendImage, but a null image (one that could not be made) goes
+ * as a placeholder message, so the receiver still gets its message (and
+ * rejects it) instead of waiting. */
+IceTCommRequest icetTileSendOrPlaceholder(IceTSparseImage image, int dest,
+                                          int tag);
+
 /* Receives an image of width x height from src into state buffer pname.
  * A message that is not such an image raises an error and yields a
  * cleared image of that size, so the composite goes on. */

@@ -102,7 +102,7 @@ int main(int argc, char **argv)
     if (frames < 1) frames = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    comm = icetCreateMPICommunicator(MPI_COMM_WORLD);
+    comm = icetCreateMPICommunicator(MPI_COMM_WORLD); /* duplicated */
     context = icetCreateContext(comm);
     icetDestroyMPICommunicator(comm);
 
@@ -130,8 +130,8 @@ int main(int argc, char **argv)
     icetAddTile(0, 0, width, height, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
     icetSingleImageStrategy(parse_si(si));
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND); /* both paths */
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT); /* the baseline's */
     icetEnable(ICET_ORDERED_COMPOSITE);
     {
         IceTInt *order = malloc(sizeof(IceTInt)*(size_t)size);
@@ -140,9 +140,9 @@ int main(int argc, char **argv)
         free(order);
     }
 
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE); /* classic: colour only */
     t_classic = time_frames(frames, 0, 0, classic, NULL);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT); /* fragments carry depth */
     t_layered = time_frames(frames, 1, layers, color, depth);
 
     if (rank == 0) {

@@ -300,11 +300,11 @@ static pass_result composite_pass(const options *opt, const scene *s,
         IceTInt ranks[64];
         int i;
         for (i = 0; i < s->num_pieces; ++i) ranks[i] = order[i];
-        icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+        icetCompositeMode(ICET_COMPOSITE_MODE_BLEND); /* translucent */
         icetCompositeOrder(ranks);
         icetEnable(ICET_ORDERED_COMPOSITE);
     } else {
-        icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER);
+        icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER); /* opaque */
         icetDisable(ICET_ORDERED_COMPOSITE);
     }
     scene_piece_bounds(s, rank, pass, box);
