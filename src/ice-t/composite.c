@@ -423,9 +423,9 @@ void icetComposite(IceTImage destBuffer,
 
 void
 icetCompressedSubComposite(IceTImage destBuffer,
-                                IceTSizeType offset,
-                                const IceTSparseImage srcBuffer,
-                                int srcOnTop)
+                           IceTSizeType offset,
+                           const IceTSparseImage srcBuffer,
+                           int srcOnTop)
 {
     static const char who[] = "icetCompressedSubComposite";
     const IceTEnum mode = icetCurrentCompositeMode();
@@ -512,8 +512,8 @@ icetCompressedSubComposite(IceTImage destBuffer,
 
 void
 icetCompressedComposite(IceTImage destBuffer,
-                             const IceTSparseImage srcBuffer,
-                             int srcOnTop)
+                        const IceTSparseImage srcBuffer,
+                        int srcOnTop)
 {
     if (!icetSparseImageIsNull(srcBuffer) && !icetImageIsNull(destBuffer)
         && icetSparseImageGetNumPixels(srcBuffer)
@@ -652,8 +652,8 @@ icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
 
 void
 icetCompressedCompressedComposite(const IceTSparseImage front_buffer,
-                                       const IceTSparseImage back_buffer,
-                                       IceTSparseImage dest_buffer)
+                                  const IceTSparseImage back_buffer,
+                                  IceTSparseImage dest_buffer)
 {
     static const char who[] = "icetCompressedCompressedComposite";
     if (icetSparseImageIsLayered(front_buffer)

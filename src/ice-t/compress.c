@@ -404,7 +404,7 @@ static IceTBoolean icetImageUsable(const IceTImage image, const char *who)
 
 void
 icetCompressImage(const IceTImage image,
-                       IceTSparseImage compressed_image)
+                  IceTSparseImage compressed_image)
 {
     IceTCompressWalk walk;
     const IceTSizeType width = icetImageGetWidth(image);
@@ -428,9 +428,9 @@ icetCompressImage(const IceTImage image,
 
 void
 icetCompressSubImage(const IceTImage image,
-                          IceTSizeType offset,
-                          IceTSizeType pixels,
-                          IceTSparseImage compressed_image)
+                     IceTSizeType offset,
+                     IceTSizeType pixels,
+                     IceTSparseImage compressed_image)
 {
     IceTCompressWalk walk;
     const IceTSizeType width = icetImageGetWidth(image);
@@ -464,11 +464,11 @@ icetCompressSubImage(const IceTImage image,
 
 void
 icetCompressImageRegion(const IceTImage source_image,
-                             IceTInt *source_viewport,
-                             IceTInt *target_viewport,
-                             IceTSizeType width,
-                             IceTSizeType height,
-                             IceTSparseImage compressed_image)
+                        IceTInt *source_viewport,
+                        IceTInt *target_viewport,
+                        IceTSizeType width,
+                        IceTSizeType height,
+                        IceTSparseImage compressed_image)
 {
     static const char who[] = "icetCompressImageRegion";
     IceTCompressWalk walk;

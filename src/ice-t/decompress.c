@@ -323,7 +323,7 @@ static void icetDecompressWhole(const IceTSparseImage compressed_image,
 
 void
 icetDecompressImage(const IceTSparseImage compressed_image,
-                         IceTImage image)
+                    IceTImage image)
 {
     icetDecompressWhole(compressed_image, image, ICET_FALSE,
                         "icetDecompressImage");
@@ -331,8 +331,8 @@ icetDecompressImage(const IceTSparseImage compressed_image,
 
 void
 icetDecompressSubImage(const IceTSparseImage compressed_image,
-                            IceTSizeType offset,
-                            IceTImage image)
+                       IceTSizeType offset,
+                       IceTImage image)
 {
     icetDecompressCommon(compressed_image, offset, image, ICET_FALSE,
                          "icetDecompressSubImage");
@@ -348,9 +348,9 @@ void icetDecompressImageCorrectBackground(
 
 void
 icetDecompressSubImageCorrectBackground(
-                                const IceTSparseImage compressed_image,
-                                IceTSizeType offset,
-                                IceTImage image)
+                                        const IceTSparseImage compressed_image,
+                                        IceTSizeType offset,
+                                        IceTImage image)
 {
     icetDecompressCommon(compressed_image, offset, image, ICET_TRUE,
                          "icetDecompressSubImageCorrectBackground");

@@ -171,8 +171,8 @@ icetBoundingVertices(IceTInt size, IceTEnum type,
 
 void
 icetBoundingBoxd(IceTDouble x_min, IceTDouble x_max,
-                      IceTDouble y_min, IceTDouble y_max,
-                      IceTDouble z_min, IceTDouble z_max)
+                 IceTDouble y_min, IceTDouble y_max,
+                 IceTDouble z_min, IceTDouble z_max)
 {
     IceTDouble corners[8][3];
     int i;
@@ -186,8 +186,8 @@ icetBoundingBoxd(IceTDouble x_min, IceTDouble x_max,
 
 void
 icetBoundingBoxf(IceTFloat x_min, IceTFloat x_max,
-                      IceTFloat y_min, IceTFloat y_max,
-                      IceTFloat z_min, IceTFloat z_max)
+                 IceTFloat y_min, IceTFloat y_max,
+                 IceTFloat z_min, IceTFloat z_max)
 {
     icetBoundingBoxd(x_min, x_max, y_min, y_max,
                      z_min, z_max);

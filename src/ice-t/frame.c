@@ -243,8 +243,8 @@ static void begin_frame(const IceTDouble *projection,
 
 IceTImage
 icetDrawFrame(const IceTDouble *projection_matrix,
-                        const IceTDouble *modelview_matrix,
-                        const IceTFloat *background_color)
+              const IceTDouble *modelview_matrix,
+              const IceTFloat *background_color)
 {
     const IceTVoid **callback;
 
@@ -268,11 +268,11 @@ icetDrawFrame(const IceTDouble *projection_matrix,
 
 IceTImage
 icetCompositeImage(const IceTVoid *color_buffer,
-                             const IceTVoid *depth_buffer,
-                             const IceTInt *valid_pixels_viewport,
-                             const IceTDouble *projection_matrix,
-                             const IceTDouble *modelview_matrix,
-                             const IceTFloat *background_color)
+                   const IceTVoid *depth_buffer,
+                   const IceTInt *valid_pixels_viewport,
+                   const IceTDouble *projection_matrix,
+                   const IceTDouble *modelview_matrix,
+                   const IceTFloat *background_color)
 {
     IceTEnum cformat = 0, dformat = 0;
     IceTInt global[4] = { 0, 0, 0, 0 };

@@ -149,7 +149,7 @@ static IceTBoolean writable(const IceTImage image)
 
 const IceTVoid *
 icetImageGetColorConstVoid(const IceTImage image,
-                                           IceTSizeType *pixel_size)
+                           IceTSizeType *pixel_size)
 {
     if (pixel_size) {
         *pixel_size = icetColorFormatBytes(icetImageGetColorFormat(image));
@@ -160,7 +160,7 @@ icetImageGetColorConstVoid(const IceTImage image,
 
 const IceTVoid *
 icetImageGetDepthConstVoid(const IceTImage image,
-                                           IceTSizeType *pixel_size)
+                           IceTSizeType *pixel_size)
 {
     if (pixel_size) {
         *pixel_size = icetDepthFormatBytes(icetImageGetDepthFormat(image));
@@ -288,9 +288,9 @@ IceTBoolean icetImageSizeArgsValid(IceTEnum *color_format,
 
 IceTSizeType
 icetImageBufferSizeType(IceTEnum color_format,
-                                     IceTEnum depth_format,
-                                     IceTSizeType width,
-                                     IceTSizeType height)
+                        IceTEnum depth_format,
+                        IceTSizeType width,
+                        IceTSizeType height)
 {
     IceTInt64 bytes;
     if (!icetImageSizeArgsValid(&color_format, &depth_format,
@@ -357,8 +357,8 @@ static IceTInt *write_header(IceTVoid *buffer,
 
 IceTImage
 icetImageAssignBuffer(IceTVoid *buffer,
-                                IceTSizeType width,
-                                IceTSizeType height)
+                      IceTSizeType width,
+                      IceTSizeType height)
 {
     IceTImage image;
     image.opaque_internals =
@@ -368,8 +368,8 @@ icetImageAssignBuffer(IceTVoid *buffer,
 
 IceTImage
 icetGetStateBufferImage(IceTEnum pname,
-                                  IceTSizeType width,
-                                  IceTSizeType height)
+                        IceTSizeType width,
+                        IceTSizeType height)
 {
     IceTSizeType bytes = icetImageBufferSize(width, height);
     if (bytes <= 0) return icetImageNull();
@@ -386,10 +386,10 @@ icetImagePointerBufferSize(void)
 
 IceTImage
 icetImagePointerAssignBuffer(IceTVoid *buffer,
-                                       IceTSizeType width,
-                                       IceTSizeType height,
-                                       const IceTVoid *color_buf,
-                                       const IceTVoid *depth_buf)
+                             IceTSizeType width,
+                             IceTSizeType height,
+                             const IceTVoid *color_buf,
+                             const IceTVoid *depth_buf)
 {
     IceTInt *header =
         write_header(buffer, ICET_IMAGE_POINTERS_MAGIC_NUM, width, height);
@@ -424,10 +424,10 @@ icetImagePointerAssignBuffer(IceTVoid *buffer,
 
 IceTImage
 icetGetStatePointerImage(IceTEnum pname,
-                                   IceTSizeType width,
-                                   IceTSizeType height,
-                                   const IceTVoid *color_buffer,
-                                   const IceTVoid *depth_buffer)
+                         IceTSizeType width,
+                         IceTSizeType height,
+                         const IceTVoid *color_buffer,
+                         const IceTVoid *depth_buffer)
 {
     IceTVoid *buffer = icetGetStateBuffer(pname, icetImagePointerBufferSize());
     return icetImagePointerAssignBuffer(buffer, width, height,
@@ -438,8 +438,8 @@ icetGetStatePointerImage(IceTEnum pname,
 
 void
 icetImageSetDimensions(IceTImage image,
-                            IceTSizeType width,
-                            IceTSizeType height)
+                       IceTSizeType width,
+                       IceTSizeType height)
 {
     IceTInt *header = icetImageHeader(image);
     IceTInt64 bytes;
@@ -596,8 +596,8 @@ icetRetrieveStateImage(IceTEnum pname)
 
 void
 icetImagePackageForSend(IceTImage image,
-                             IceTVoid **buffer,
-                             IceTSizeType *size)
+                        IceTVoid **buffer,
+                        IceTSizeType *size)
 {
     if (buffer == NULL || size == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "NULL output of a package call.");

@@ -41,8 +41,8 @@ static const IceTVoid *color_source(const IceTImage image,
 
 void
 icetImageCopyColorub(const IceTImage image,
-                          IceTUByte *color_buffer,
-                          IceTEnum cformat)
+                     IceTUByte *color_buffer,
+                     IceTEnum cformat)
 {
     IceTSizeType n = icetImageGetNumPixels(image), i;
     IceTEnum in_format;
@@ -75,8 +75,8 @@ icetImageCopyColorub(const IceTImage image,
 
 void
 icetImageCopyColorf(const IceTImage image,
-                         IceTFloat *color_buffer,
-                         IceTEnum cformat)
+                    IceTFloat *color_buffer,
+                    IceTEnum cformat)
 {
     IceTSizeType n = icetImageGetNumPixels(image), i;
     IceTEnum in_format;
@@ -124,8 +124,8 @@ icetImageCopyColorf(const IceTImage image,
 
 void
 icetImageCopyDepthf(const IceTImage image,
-                         IceTFloat *depth_buffer,
-                         IceTEnum dformat)
+                    IceTFloat *depth_buffer,
+                    IceTEnum dformat)
 {
     if (dformat != ICET_IMAGE_DEPTH_FLOAT) {
         icetRaiseError(ICET_INVALID_ENUM,

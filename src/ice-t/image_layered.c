@@ -38,10 +38,10 @@ static void valid_formats(IceTEnum *color_format, IceTEnum *depth_format)
 
 IceTSizeType
 icetLayeredImageBufferSizeType(IceTEnum color_format,
-                                            IceTEnum depth_format,
-                                            IceTSizeType width,
-                                            IceTSizeType height,
-                                            IceTLayerCount num_layers)
+                               IceTEnum depth_format,
+                               IceTSizeType width,
+                               IceTSizeType height,
+                               IceTLayerCount num_layers)
 {
     IceTInt64 bytes;
     valid_formats(&color_format, &depth_format);
@@ -65,7 +65,7 @@ icetLayeredImageBufferSizeType(IceTEnum color_format,
 
 IceTSizeType
 icetLayeredImageBufferSize(IceTSizeType width, IceTSizeType height,
-                                        IceTLayerCount num_layers)
+                           IceTLayerCount num_layers)
 {
     IceTEnum color_format, depth_format;
     icetImageStateFormats(&color_format, &depth_format);
@@ -187,10 +187,10 @@ icetImageSwap(IceTImage *image1, IceTImage *image2)
 
 IceTSizeType
 icetSparseLayeredImageBufferSizeType(IceTEnum color_format,
-                                                  IceTEnum depth_format,
-                                                  IceTSizeType width,
-                                                  IceTSizeType height,
-                                                  IceTLayerCount num_layers)
+                                     IceTEnum depth_format,
+                                     IceTSizeType width,
+                                     IceTSizeType height,
+                                     IceTLayerCount num_layers)
 {
     IceTInt64 n, pixel, bytes;
     valid_formats(&color_format, &depth_format);

@@ -182,9 +182,9 @@ static IceTBoolean viewport_inside(const IceTInt *vp, const IceTImage image)
 
 void
 icetImageCopyRegion(const IceTImage in_image,
-                         const IceTInt *in_viewport,
-                         IceTImage out_image,
-                         const IceTInt *out_viewport)
+                    const IceTInt *in_viewport,
+                    IceTImage out_image,
+                    const IceTInt *out_viewport)
 {
     IceTSizeType in_width, out_width, row;
 

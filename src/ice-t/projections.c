@@ -85,8 +85,8 @@ icetProjectTile(IceTInt tile, IceTDouble *mat_out)
 
 void
 icetIntersectViewports(const IceTInt *src_viewport1,
-                            const IceTInt *src_viewport2,
-                            IceTInt *dest_viewport)
+                       const IceTInt *src_viewport2,
+                       IceTInt *dest_viewport)
 {
     IceTInt64 x0, y0, x1, y1, right2, top2;
 

@@ -31,9 +31,9 @@ static IceTBoolean dimensions_valid(IceTSizeType width, IceTSizeType height)
 
 IceTSizeType
 icetSparseImageBufferSizeType(IceTEnum color_format,
-                                           IceTEnum depth_format,
-                                           IceTSizeType width,
-                                           IceTSizeType height)
+                              IceTEnum depth_format,
+                              IceTSizeType width,
+                              IceTSizeType height)
 {
     IceTInt64 bound;
     if (!icetImageSizeArgsValid(&color_format, &depth_format,
@@ -115,7 +115,7 @@ icetSparseImageGetNumPixels(const IceTSparseImage image)
 
 IceTSizeType
 icetSparseImageGetCompressedBufferSize(
-                                                const IceTSparseImage image)
+                                       const IceTSparseImage image)
 {
     if (icetSparseImageIsNull(image)) return 0;
     return icetSparseImageHeaderConst(image)
@@ -124,7 +124,7 @@ icetSparseImageGetCompressedBufferSize(
 
 IceTBoolean
 icetSparseImageEqual(const IceTSparseImage image1,
-                                 const IceTSparseImage image2)
+                     const IceTSparseImage image2)
 {
     return (image1.opaque_internals == image2.opaque_internals)
         ? ICET_TRUE : ICET_FALSE;
@@ -156,8 +156,8 @@ icetClearSparseImage(IceTSparseImage image)
 
 IceTSparseImage
 icetSparseImageAssignBuffer(IceTVoid *buffer,
-                                            IceTSizeType width,
-                                            IceTSizeType height)
+                            IceTSizeType width,
+                            IceTSizeType height)
 {
     IceTSparseImage image = icetSparseImageNull();
     IceTInt *header = (IceTInt *)buffer;
@@ -197,8 +197,8 @@ icetSparseImageAssignBuffer(IceTVoid *buffer,
 
 IceTSparseImage
 icetGetStateBufferSparseImage(IceTEnum pname,
-                                              IceTSizeType width,
-                                              IceTSizeType height)
+                              IceTSizeType width,
+                              IceTSizeType height)
 {
     IceTSizeType bytes = icetSparseImageBufferSize(width, height);
     if (bytes <= 0) return icetSparseImageNull();
@@ -208,8 +208,8 @@ icetGetStateBufferSparseImage(IceTEnum pname,
 
 void
 icetSparseImageSetDimensions(IceTSparseImage image,
-                                  IceTSizeType width,
-                                  IceTSizeType height)
+                             IceTSizeType width,
+                             IceTSizeType height)
 {
     IceTInt *header = icetSparseImageHeader(image);
     if (header == NULL) {
@@ -235,8 +235,8 @@ icetSparseImageSetDimensions(IceTSparseImage image,
 
 void
 icetSparseImagePackageForSend(IceTSparseImage image,
-                                   IceTVoid **buffer,
-                                   IceTSizeType *size)
+                              IceTVoid **buffer,
+                              IceTSizeType *size)
 {
     if (buffer == NULL || size == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "NULL output of a package call.");

@@ -147,9 +147,9 @@ static IceTBoolean icetSparseCopyRange(IceTBoolean layered,
 
 void
 icetSparseImageCopyPixels(const IceTSparseImage in_image,
-                               IceTSizeType in_offset,
-                               IceTSizeType num_pixels,
-                               IceTSparseImage out_image)
+                          IceTSizeType in_offset,
+                          IceTSizeType num_pixels,
+                          IceTSparseImage out_image)
 {
     static const char who[] = "icetSparseImageCopyPixels";
     IceTSparseInput in;
@@ -208,9 +208,9 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
 
 IceTSizeType
 icetSparseImageSplitPartitionNumPixels(
-                                        IceTSizeType input_num_pixels,
-                                        IceTInt num_partitions,
-                                        IceTInt eventual_num_partitions)
+                                       IceTSizeType input_num_pixels,
+                                       IceTInt num_partitions,
+                                       IceTInt eventual_num_partitions)
 {
     if (num_partitions <= 0) {
         icetRaiseError(ICET_INVALID_VALUE,
@@ -223,11 +223,11 @@ icetSparseImageSplitPartitionNumPixels(
 
 void
 icetSparseImageSplit(const IceTSparseImage in_image,
-                          IceTSizeType in_image_offset,
-                          IceTInt num_partitions,
-                          IceTInt eventual_num_partitions,
-                          IceTSparseImage *out_images,
-                          IceTSizeType *offsets)
+                     IceTSizeType in_image_offset,
+                     IceTInt num_partitions,
+                     IceTInt eventual_num_partitions,
+                     IceTSparseImage *out_images,
+                     IceTSizeType *offsets)
 {
     static const char who[] = "icetSparseImageSplit";
     IceTSparseInput in;
@@ -331,8 +331,8 @@ static IceTSizeType icetInterlaceBlockSize(IceTSizeType o, IceTSizeType e,
 
 IceTSizeType
 icetGetInterlaceOffset(IceTInt partition_index,
-                                    IceTInt eventual_num_partitions,
-                                    IceTSizeType original_image_size)
+                       IceTInt eventual_num_partitions,
+                       IceTSizeType original_image_size)
 {
     IceTSizeType original, o, offset = 0;
     if (eventual_num_partitions < 1 || partition_index < 0
@@ -368,9 +368,9 @@ typedef struct {
 
 void
 icetSparseImageInterlace(const IceTSparseImage in_image,
-                              IceTInt eventual_num_partitions,
-                              IceTEnum scratch_state_buffer,
-                              IceTSparseImage out_image)
+                         IceTInt eventual_num_partitions,
+                         IceTEnum scratch_state_buffer,
+                         IceTSparseImage out_image)
 {
     static const char who[] = "icetSparseImageInterlace";
     const IceTSizeType e = eventual_num_partitions;

@@ -12,11 +12,11 @@
 
 void
 icetAutomaticCompose(const IceTInt *compose_group,
-                          IceTInt group_size,
-                          IceTInt image_dest,
-                          IceTSparseImage input_image,
-                          IceTSparseImage *result_image,
-                          IceTSizeType *piece_offset)
+                     IceTInt group_size,
+                     IceTInt image_dest,
+                     IceTSparseImage input_image,
+                     IceTSparseImage *result_image,
+                     IceTSizeType *piece_offset)
 {
     *piece_offset = 0;
     if (group_size > 1) {

@@ -49,11 +49,11 @@ static IceTInt floorLog2(IceTInt n)
 
 void
 icetBswapCompose(const IceTInt *compose_group,
-                      IceTInt group_size,
-                      IceTInt image_dest,
-                      IceTSparseImage input_image,
-                      IceTSparseImage *result_image,
-                      IceTSizeType *piece_offset)
+                 IceTInt group_size,
+                 IceTInt image_dest,
+                 IceTSparseImage input_image,
+                 IceTSparseImage *result_image,
+                 IceTSizeType *piece_offset)
 {
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
     IceTInt main_bits = floorLog2(group_size);

@@ -183,10 +183,10 @@ void icetBswapCompose(const IceTInt *compose_group, IceTInt group_size,
                       IceTSizeType *piece_offset);
 void
 icetBswapFoldingCompose(const IceTInt *compose_group,
-                             IceTInt group_size, IceTInt image_dest,
-                             IceTSparseImage input_image,
-                             IceTSparseImage *result_image,
-                             IceTSizeType *piece_offset);
+                        IceTInt group_size, IceTInt image_dest,
+                        IceTSparseImage input_image,
+                        IceTSparseImage *result_image,
+                        IceTSizeType *piece_offset);
 void icetTreeCompose(const IceTInt *compose_group, IceTInt group_size,
                      IceTInt image_dest, IceTSparseImage input_image,
                      IceTSparseImage *result_image,

@@ -93,11 +93,11 @@ static IceTInt radixkGroupBase(IceTInt pos, IceTInt stride, IceTInt k)
 
 void
 icetRadixkCompose(const IceTInt *compose_group,
-                       IceTInt group_size,
-                       IceTInt image_dest,
-                       IceTSparseImage input_image,
-                       IceTSparseImage *result_image,
-                       IceTSizeType *piece_offset)
+                  IceTInt group_size,
+                  IceTInt image_dest,
+                  IceTSparseImage input_image,
+                  IceTSparseImage *result_image,
+                  IceTSizeType *piece_offset)
 {
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
     IceTSizeType total = icetSparseImageGetNumPixels(input_image);

@@ -103,11 +103,11 @@ static IceTInt radixkrNextSet(IceTInt *set, IceTInt m, IceTInt k, IceTInt t)
 
 void
 icetRadixkrCompose(const IceTInt *compose_group,
-                        IceTInt group_size,
-                        IceTInt image_dest,
-                        IceTSparseImage input_image,
-                        IceTSparseImage *result_image,
-                        IceTSizeType *piece_offset)
+                   IceTInt group_size,
+                   IceTInt image_dest,
+                   IceTSparseImage input_image,
+                   IceTSparseImage *result_image,
+                   IceTSizeType *piece_offset)
 {
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
     IceTSizeType total = icetSparseImageGetNumPixels(input_image);

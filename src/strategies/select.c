@@ -111,12 +111,12 @@ static IceTBoolean groupValid(const IceTInt *compose_group,
 
 void
 icetInvokeSingleImageStrategy(IceTEnum strategy,
-                                   const IceTInt *compose_group,
-                                   IceTInt group_size,
-                                   IceTInt image_dest,
-                                   IceTSparseImage input_image,
-                                   IceTSparseImage *result_image,
-                                   IceTSizeType *piece_offset)
+                              const IceTInt *compose_group,
+                              IceTInt group_size,
+                              IceTInt image_dest,
+                              IceTSparseImage input_image,
+                              IceTSparseImage *result_image,
+                              IceTSizeType *piece_offset)
 {
     int index = findStrategy(strategy);
 

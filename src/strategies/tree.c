@@ -70,11 +70,11 @@ IceTBoolean icetTreeReduce(IceTCompositeChain *chain,
 
 void
 icetTreeCompose(const IceTInt *compose_group,
-                     IceTInt group_size,
-                     IceTInt image_dest,
-                     IceTSparseImage input_image,
-                     IceTSparseImage *result_image,
-                     IceTSizeType *piece_offset)
+                IceTInt group_size,
+                IceTInt image_dest,
+                IceTSparseImage input_image,
+                IceTSparseImage *result_image,
+                IceTSizeType *piece_offset)
 {
     IceTCompositeChain chain;
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
