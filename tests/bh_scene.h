@@ -117,7 +117,6 @@ int bh_frame(bh_scene *s, const bh_expect *e, const char *what);
 
 /* The multi-tile strategies, whether or not implemented yet. */
 extern const IceTEnum bh_strategies[5];
-extern const IceTEnum bh_si_strategies[6];
 /* icetStrategyValid(s), printing a note on rank 0 the first time a
  * strategy is missing. */
 int bh_strategy_available(IceTEnum strategy);

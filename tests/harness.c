@@ -340,3 +340,9 @@ void th__end_test(const char *name, int returned, int leaked_context,
     *passed = g_configs_passed;
     *failed = g_configs_failed;
 }
+
+const IceTEnum th_si_strategies[TH_NUM_SI] = {
+    ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC, ICET_SINGLE_IMAGE_STRATEGY_BSWAP,
+    ICET_SINGLE_IMAGE_STRATEGY_TREE, ICET_SINGLE_IMAGE_STRATEGY_RADIXK,
+    ICET_SINGLE_IMAGE_STRATEGY_RADIXKR, ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING
+};

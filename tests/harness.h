@@ -102,4 +102,8 @@ int th_rng_range(th_rng *rng, int lo, int hi);
 #define TH_SINGLE_IMAGE(s) \
     icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_##s)
 
+/* Every single-image strategy, the default (automatic) first. */
+#define TH_NUM_SI 6
+extern const IceTEnum th_si_strategies[TH_NUM_SI];
+
 #endif /* ICET_TEST_HARNESS_H */

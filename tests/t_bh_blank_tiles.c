@@ -75,7 +75,7 @@ static void run(int n, IceTEnum mode, int no_bounds)
         if (!bh_strategy_available(bh_strategies[s])) continue;
         icetStrategy(bh_strategies[s]);
         for (si = 0; si < (uses_si ? 6 : 1); si++) {
-            icetSingleImageStrategy(bh_si_strategies[si]);
+            icetSingleImageStrategy(th_si_strategies[si]);
             snprintf(what, sizeof(what), "%s/%d", bh_strategy_name(
                      bh_strategies[s]), si);
             bh_scene_reset_calls(&scene);

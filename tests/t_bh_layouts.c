@@ -229,7 +229,7 @@ static void run_layout(unsigned long long seed)
         IceTEnum strategy = bh_strategies[s];
         if (!bh_strategy_available(strategy)) continue;
         icetStrategy(strategy);
-        icetSingleImageStrategy(bh_si_strategies[(seed + s) % 6]);
+        icetSingleImageStrategy(th_si_strategies[(seed + s) % TH_NUM_SI]);
         e.ordered = strategy == ICET_STRATEGY_DIRECT
                  || strategy == ICET_STRATEGY_SEQUENTIAL
                  || strategy == ICET_STRATEGY_REDUCE;

@@ -84,7 +84,7 @@ static void run(th_rng *rng, int nx, int ny, int with_bounds)
     for (s = 0; s < 5; s++) {
         if (!bh_strategy_available(bh_strategies[s])) continue;
         icetStrategy(bh_strategies[s]);
-        icetSingleImageStrategy(bh_si_strategies[th_rng_range(rng, 0, 5)]);
+        icetSingleImageStrategy(th_si_strategies[th_rng_range(rng, 0, 5)]);
         for (frame = 0; frame < 2; frame++) {
             int vp[4], tile[4];
             IceTImage image;

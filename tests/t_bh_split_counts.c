@@ -80,7 +80,7 @@ static void check_max_split(void)
             if (!bh_strategy_available(strategy)) continue;
             icetStrategy(strategy);
             for (si = 0; si < 6; si++) {
-                icetSingleImageStrategy(bh_si_strategies[si]);
+                icetSingleImageStrategy(th_si_strategies[si]);
                 snprintf(what, sizeof(what), "%s/%s",
                          bh_strategy_name(strategy),
                          icetGetSingleImageStrategyName());
@@ -149,7 +149,7 @@ static void check_odd_groups(void)
         e.order = order;
         e.ordered = 1;
         for (si = 0; si < 6; si++) {
-            IceTEnum strategy = bh_si_strategies[si];
+            IceTEnum strategy = th_si_strategies[si];
             int radix = strategy == ICET_SINGLE_IMAGE_STRATEGY_RADIXK
                      || strategy == ICET_SINGLE_IMAGE_STRATEGY_RADIXKR;
             icetSingleImageStrategy(strategy);

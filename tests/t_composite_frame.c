@@ -22,16 +22,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const IceTEnum si_strategies[] = {
-    ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC,
-    ICET_SINGLE_IMAGE_STRATEGY_BSWAP,
-    ICET_SINGLE_IMAGE_STRATEGY_TREE,
-    ICET_SINGLE_IMAGE_STRATEGY_RADIXK,
-    ICET_SINGLE_IMAGE_STRATEGY_RADIXKR,
-    ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING,
-};
-#define NUM_SI (int)(sizeof(si_strategies)/sizeof(si_strategies[0]))
-
 typedef enum { MODE_Z, MODE_Z_ORDERED_TIES, MODE_BLEND } mode_case;
 static const char *const mode_names[] = {
     "z-buffer", "z-buffer ordered ties", "ordered blend"
@@ -360,8 +350,8 @@ int t_composite_frame(void)
     unsigned long long seed = 1;
 
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-    for (s = 0; s < NUM_SI; s++) {
-        icetSingleImageStrategy(si_strategies[s]);
+    for (s = 0; s < TH_NUM_SI; s++) {
+        icetSingleImageStrategy(th_si_strategies[s]);
         for (m = 0; m <= MODE_BLEND; m++) {
             /* Every size and format with and without viewports; the
              * backgrounds take turns, so each meets every strategy. */

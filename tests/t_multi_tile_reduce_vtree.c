@@ -39,16 +39,6 @@
 
 #define MAX_TILES 8
 
-static const IceTEnum si_strategies[] = {
-    ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC,
-    ICET_SINGLE_IMAGE_STRATEGY_BSWAP,
-    ICET_SINGLE_IMAGE_STRATEGY_TREE,
-    ICET_SINGLE_IMAGE_STRATEGY_RADIXK,
-    ICET_SINGLE_IMAGE_STRATEGY_RADIXKR,
-    ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING,
-};
-#define NUM_SI (int)(sizeof(si_strategies)/sizeof(si_strategies[0]))
-
 typedef enum { MODE_Z, MODE_Z_ORDERED_TIES, MODE_BLEND } mode_case;
 static const char *const mode_names[] = {
     "z-buffer", "z-buffer ordered ties", "ordered blend"
@@ -670,8 +660,8 @@ int t_multi_tile_reduce_vtree(void)
     unsigned long long seed = 1;
     int s, m, f, shape;
 
-    for (s = 0; s < NUM_SI; s++) {
-        icetSingleImageStrategy(si_strategies[s]);
+    for (s = 0; s < TH_NUM_SI; s++) {
+        icetSingleImageStrategy(th_si_strategies[s]);
         for (m = 0; m <= MODE_BLEND; m++) {
             th_config("reduce %s %s", icetGetSingleImageStrategyName(),
                       mode_names[m]);

@@ -28,16 +28,6 @@ void icetSingleImageCollect(const IceTInt *compose_group,
                             IceTSizeType piece_offset,
                             IceTImage result_image);
 
-static const IceTEnum all_strategies[] = {
-    ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC,
-    ICET_SINGLE_IMAGE_STRATEGY_BSWAP,
-    ICET_SINGLE_IMAGE_STRATEGY_TREE,
-    ICET_SINGLE_IMAGE_STRATEGY_RADIXK,
-    ICET_SINGLE_IMAGE_STRATEGY_RADIXKR,
-    ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING,
-};
-#define NUM_STRATEGIES (int)(sizeof(all_strategies)/sizeof(all_strategies[0]))
-
 typedef struct {
     IceTEnum strategy;
     IceTEnum mode;
@@ -293,11 +283,11 @@ static void strategies_against_reference(void)
     int s, f, z, o;
 
     if (!TH_CHECK(order != NULL, "out of memory")) return;
-    for (s = 0; s < NUM_STRATEGIES; s++) {
+    for (s = 0; s < TH_NUM_SI; s++) {
         for (f = 0; f < (int)(sizeof(formats)/sizeof(formats[0])); f++) {
             for (z = 0; z < (int)(sizeof(sizes)/sizeof(sizes[0])); z++) {
                 si_case c;
-                c.strategy = all_strategies[s];
+                c.strategy = th_si_strategies[s];
                 c.mode = formats[f].mode;
                 c.color_format = formats[f].color;
                 c.depth_format = formats[f].depth;
