@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # main-job.sh - installs what a fresh Debian machine lacks, builds the
-# library and the main job, and runs the main job on 4 ranks.  The pictures
-# land in ./out (or $ICET_OUTPUT_DIR).
+# library and the main job, and runs the main job on 4 ranks
+# (doc/mainjob.md).  The pictures, the deep EXRs and report.json land in
+# ./out (or $ICET_OUTPUT_DIR); the report table goes to stdout.
 #
-#   scripts/main-job.sh [main job options...]    e.g. scripts/main-job.sh -s 256
+#   scripts/main-job.sh [main job options...]
+#   e.g. scripts/main-job.sh -s 1024x768 -volume 384 -frames 8 -f ubyte
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -23,5 +25,6 @@ numproc_flag=$(cache MPIEXEC_NUMPROC_FLAG)
 read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ')"
 
 "$mpiexec" "${numproc_flag:--n}" 4 "${preflags[@]}" "$build/bin/mainjob" -o "$out" "$@"
-echo "main-job.sh: the pictures are in $out"
+echo "main-job.sh: the pictures are in $out" \
+     "(side_by_side.png: ground truth | layered | classic | classic error)"
 ls -l "$out"

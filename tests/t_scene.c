@@ -58,6 +58,17 @@ static void volume_tests(void)
                 if (memcmp(&v, &w, sizeof(float))) same = 0;
             }
     TH_CHECK(same, "a region differs from the same nodes of the whole volume");
+    /* Threads generate z slabs (3 of 33 nodes: 11 each, a partial split
+     * for 4): bitwise the whole volume, with its range. */
+    for (x = 3; x <= 4; x++) {
+        TH_CHECK(scene_volume_generate_threads(&p, lo0, all, x, &c) == 0, "threads %d", x);
+        TH_CHECK(c.data && a.data && !memcmp(c.data, a.data, n * sizeof(float))
+                 && c.min == a.min && c.max == a.max && c.dim[2] == 33,
+                 "%d threads give another volume", x);
+        scene_brick_free(&c);
+    }
+    TH_CHECK(scene_volume_generate_threads(&p, bad, sdim, 2, &c) == -1 && c.data == NULL,
+             "threads: a region past the volume was accepted");
     for (i = 0; i < n && a.data; i++) {
         if (!(a.data[i] >= 0.0f && a.data[i] <= 1.0f)) in_range = 0;
         if (a.data[i] > 0.0f && a.data[i] < 1.0f) mixed++;

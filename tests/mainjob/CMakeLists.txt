@@ -1,31 +1,61 @@
-# tests/mainjob - the project's main job: `scripts/main-job.sh` builds the
-# target `mainjob` and runs it on 4 ranks.  Classic half: each rank
-# ray-casts its piece of a procedural scene, IceT composites it in
-# Z_BUFFER and in ordered BLEND mode, rank 0 checks both against a serial
-# render and writes PNG pictures.  The tests assert those checks.
+# tests/mainjob - the project's main job (doc/mainjob.md):
+# `scripts/main-job.sh` builds the target `mainjob` and runs it on 4 ranks.
+# Every rank ray-casts its non-convex share of a volume (tests/scene) into
+# a layered image; IceT composites it layered and classic; rank 0 compares
+# both with a single-rank ground truth and writes EXR/PNG pictures and a
+# report.
 
-find_package(PNG)
-if(NOT PNG_FOUND)
-  message(WARNING "libpng not found: the main job (target mainjob) is not built.")
+# The scene library comes from tests/CMakeLists.txt; without the tests,
+# build it here.
+if(NOT TARGET icetScene)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/scene ${CMAKE_CURRENT_BINARY_DIR}/scene)
+endif()
+if(NOT TARGET icetScene)
+  message(WARNING "The main job (target mainjob) is not built: it needs the scene library"
+                  " (OpenEXR, libpng, threads).")
   return()
 endif()
 
-add_executable(mainjob mainjob.c scene.c png_write.c)
+add_executable(mainjob mainjob.c options.c composite.c report.c)
+target_compile_definitions(mainjob PRIVATE _POSIX_C_SOURCE=200809L)
 target_compile_options(mainjob PRIVATE ${ICET_WARNING_FLAGS})
-target_link_libraries(mainjob PRIVATE IceTMPI IceTCore PNG::PNG m)
+target_link_libraries(mainjob PRIVATE icetScene IceTMPI IceTCore MPI::MPI_C m)
 
 if(COMMAND icet_test_mpiexec)
-  icet_test_mpiexec(mainjob_mpiexec 4)
-  # The default run (what scripts/main-job.sh does), and a smaller float one.
-  add_test(NAME mainjob.np4
-    COMMAND ${mainjob_mpiexec} $<TARGET_FILE:mainjob>
-            -o ${CMAKE_CURRENT_BINARY_DIR}/out ${ICET_TEST_MPIEXEC_POSTFLAGS})
-  add_test(NAME mainjob.float.np4
-    COMMAND ${mainjob_mpiexec} $<TARGET_FILE:mainjob>
-            -f float -s 200x150 -i radixk
-            -o ${CMAKE_CURRENT_BINARY_DIR}/out-float ${ICET_TEST_MPIEXEC_POSTFLAGS})
-  set_tests_properties(mainjob.np4 mainjob.float.np4 PROPERTIES
-    LABELS "mainjob;np4" PROCESSORS 4 TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "mainjob: ok"
-    FAIL_REGULAR_EXPRESSION "FAILED|ERROR")
+  # Small runs (seconds).  Each ends with "mainjob: ok" only if the layered
+  # composite is within its rounding bound of the ground truth;
+  # -check-classic also requires the classic error to be ten times the
+  # layered one (largest and RMSE) and above that bound; -check-deep reads
+  # every deep EXR back and compares it with the render, sample for sample.
+  set(mj_small -s 160x120 -volume 64 -blocks 4 -frames 2 -check-classic -check-deep)
+  set(mj_dir ${CMAKE_CURRENT_BINARY_DIR})
+  icet_test_mpiexec(mj_np4 4)
+  icet_test_mpiexec(mj_np2 2)
+  add_test(NAME mainjob.small.np4
+    COMMAND ${mj_np4} $<TARGET_FILE:mainjob> ${mj_small} -q
+            -save-render ${mj_dir}/renders -o ${mj_dir}/out-small ${ICET_TEST_MPIEXEC_POSTFLAGS})
+  # The renders again, composited in bytes by another single-image strategy.
+  add_test(NAME mainjob.reload.np4
+    COMMAND ${mj_np4} $<TARGET_FILE:mainjob> ${mj_small} -q -f ubyte -i radixk -write none
+            -load-render ${mj_dir}/renders -o ${mj_dir}/out-reload ${ICET_TEST_MPIEXEC_POSTFLAGS})
+  add_test(NAME mainjob.random.np2
+    COMMAND ${mj_np2} $<TARGET_FILE:mainjob> -s 128x96 -volume 48 -blocks 3 -assign random
+            -i bswap -q -write final -o ${mj_dir}/out-np2 ${ICET_TEST_MPIEXEC_POSTFLAGS})
+  set_tests_properties(mainjob.small.np4 PROPERTIES FIXTURES_SETUP mainjob_renders)
+  set_tests_properties(mainjob.reload.np4 PROPERTIES FIXTURES_REQUIRED mainjob_renders)
+  set_tests_properties(mainjob.small.np4 mainjob.reload.np4 PROPERTIES
+    LABELS "mainjob;np4" PROCESSORS 4)
+  set_tests_properties(mainjob.random.np2 PROPERTIES LABELS "mainjob;np2" PROCESSORS 2)
+  set_tests_properties(mainjob.small.np4 mainjob.reload.np4 mainjob.random.np2 PROPERTIES
+    TIMEOUT 120 PASS_REGULAR_EXPRESSION "mainjob: ok" FAIL_REGULAR_EXPRESSION "FAILED|ERROR")
+
+  # Standard tools read the deep files (Debian's openexr package).
+  find_program(EXRHEADER_EXECUTABLE exrheader)
+  if(EXRHEADER_EXECUTABLE)
+    add_test(NAME mainjob.exrheader
+      COMMAND ${EXRHEADER_EXECUTABLE} ${mj_dir}/out-small/rank1_layers_f001.exr)
+    set_tests_properties(mainjob.exrheader PROPERTIES
+      FIXTURES_REQUIRED mainjob_renders LABELS "mainjob" TIMEOUT 30
+      PASS_REGULAR_EXPRESSION "A, 32-bit floating-point.*Z, 32-bit floating-point.*deepscanline")
+  endif()
 endif()

@@ -1,530 +1,400 @@
-/* mainjob.c - the main job, classic half: every rank ray-casts its piece
- * of a procedural scene (scene.h) and IceT composites the frame twice
- * through icetCompositeImage on one tile shown by rank 0:
+/* mainjob.c - the project's main job (doc/mainjob.md).
  *
- *   Z_BUFFER  the opaque objects, colour + depth;
- *   BLEND     everything (translucent spheres over opaque objects),
- *             premultiplied colour, ranks in visibility order
- *             (icetCompositeOrder, nearest cell first).
+ * A Rayleigh-Taylor-like volume cut into blocks dealt to the ranks so that
+ * every rank's domain is non-convex (tests/scene).  Per frame along an
+ * orbit, every rank ray-casts its blocks into a layered image (one
+ * fragment per block a ray crosses) and the frame is composited twice:
  *
- * Rank 0 then renders the same scene alone and compares: the Z-buffer
- * composite must equal the single-process render exactly; the blend
- * composite must equal the pieces blended front to back in one process
- * within 1 LSB per blend (UBYTE; the two round at different places) or
- * 2^-20 per blend (float).  It writes four pictures into the output folder
- * and prints "mainjob: ok", or "mainjob: FAILED" and exits non-zero.
+ *   layered  icetCompositeLayeredImage: fragments merged by depth, blended
+ *            once - equal to the ground truth up to float rounding;
+ *   classic  icetCompositeImage, ordered BLEND, each rank's fragments
+ *            pre-blended and the ranks ordered by the camera's distance to
+ *            their blocks' centroid - what applications do today, wrong
+ *            wherever the ranks' blocks interleave in depth.
  *
- *   mpiexec -n 4 mainjob [-s WxH] [-t STRATEGY] [-i SINGLE] [-f ubyte|float]
- *                        [-r SEED] [-o OUTDIR]
+ * Rank 0 renders the whole volume alone as ground truth, measures both
+ * errors, writes the pictures and prints the report; the run fails if the
+ * layered error exceeds its rounding bound (mj_layered_bound) or IceT
+ * reported an error.  Ends with "mainjob: ok" or "mainjob: FAILED".
  */
+#include "mainjob.h"
 
-#define _POSIX_C_SOURCE 200809L
+#include "compare.h"
+#include "exr_io.h"
+#include "store.h"
 
-#include <IceT.h>
+#include <mpi.h>
 #include <IceTMPI.h>
 
-#include "png_write.h"
-#include "scene.h"
-
-#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
+#include <unistd.h>
 
-#define MAX_SIDE 4096
+#define PATH_SIZE 4200
 
-typedef struct options {
-    int width, height;
-    IceTEnum strategy, single_image;
-    int float_colour;
-    unsigned seed;
-    const char *out_dir;
-} options;
+typedef struct job {
+    mj_options opt;
+    int rank, size, threads, truth_threads;
+    scene_volume_params vp;
+    scene_decomp dec;
+    scene_tf tf;
+    scene_domain mine, whole;       /* bricks (not when loading) */
+    size_t pixels;
+    float *flat;                    /* this rank's pre-blended image */
+    float *lay, *cls, *truth, *truth_depth;   /* rank 0 */
+    int *order;
+    mj_run run;
+} job;
 
-typedef struct named_enum { const char *name; IceTEnum value; } named_enum;
-
-static const named_enum strategies[] = {
-    { "sequential", ICET_STRATEGY_SEQUENTIAL }, { "direct", ICET_STRATEGY_DIRECT },
-    { "split", ICET_STRATEGY_SPLIT }, { "reduce", ICET_STRATEGY_REDUCE },
-    { "vtree", ICET_STRATEGY_VTREE }, { NULL, 0 } };
-static const named_enum single_images[] = {
-    { "automatic", ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC },
-    { "bswap", ICET_SINGLE_IMAGE_STRATEGY_BSWAP },
-    { "bswap-folding", ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING },
-    { "tree", ICET_SINGLE_IMAGE_STRATEGY_TREE },
-    { "radixk", ICET_SINGLE_IMAGE_STRATEGY_RADIXK },
-    { "radixkr", ICET_SINGLE_IMAGE_STRATEGY_RADIXKR }, { NULL, 0 } };
-
-/* Background of the Z-buffer picture; (k + 0.5)/255, so IceT's truncating
- * byte conversion gives k without doubt. */
-static const IceTFloat background[4] = {
-    30.5f/255.0f, 34.5f/255.0f, 44.5f/255.0f, 1.0f };
-
-static int lookup(const named_enum *table, const char *name, IceTEnum *value)
+static void progress(const job *j, const char *format, ...)
 {
-    for (; table->name != NULL; ++table) {
-        if (strcmp(table->name, name) == 0) {
-            *value = table->value;
-            return 0;
-        }
+    va_list ap;
+    if (j->rank != 0 || j->opt.quiet) return;
+    va_start(ap, format);
+    vfprintf(stderr, format, ap);
+    va_end(ap);
+    fflush(stderr);
+}
+
+static void *alloc_or_die(const job *j, size_t bytes)
+{
+    void *p = malloc(bytes > 0 ? bytes : 1);
+    if (!p) {
+        fprintf(stderr, "mainjob: rank %d: out of memory\n", j->rank);
+        MPI_Abort(MPI_COMM_WORLD, 1);
     }
-    return -1;
+    return p;
 }
 
-static void usage(const char *program)
+/* This rank's layered image of the frame: rendered (and saved) or loaded. */
+static void get_render(job *j, const scene_camera *cam, int frame, scene_layered *img,
+                       double *seconds)
 {
-    fprintf(stderr,
-        "usage: %s [-s WxH|-s N] [-t STRATEGY] [-i SINGLE_IMAGE_STRATEGY]\n"
-        "          [-f ubyte|float] [-r SEED] [-o OUTDIR]\n"
-        "  -s  image size (default 640x480)\n"
-        "  -t  sequential (default), direct, split, reduce, vtree\n"
-        "  -i  automatic (default), bswap, bswap-folding, tree, radixk, radixkr\n"
-        "  -f  colour format (default ubyte)\n"
-        "  -r  scene seed (default 1)\n"
-        "  -o  output folder (default ./out)\n", program);
-}
-
-/* Returns 0, or -1 on a bad command line. */
-static int parse_options(int argc, char **argv, options *opt)
-{
-    int i;
-    opt->width = 640;
-    opt->height = 480;
-    opt->strategy = ICET_STRATEGY_SEQUENTIAL;
-    opt->single_image = ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC;
-    opt->float_colour = 0;
-    opt->seed = 1;
-    opt->out_dir = "out";
-    for (i = 1; i < argc; ++i) {
-        const char *arg = argv[i], *value = i + 1 < argc ? argv[i + 1] : NULL;
-        if (value == NULL || arg[0] != '-' || arg[1] == '\0' || arg[2] != '\0') {
-            return -1;
-        }
-        ++i;
-        switch (arg[1]) {
-        case 's': {
-            char tail = 0;
-            int n = sscanf(value, "%dx%d%c", &opt->width, &opt->height, &tail);
-            if (n == 1) opt->height = opt->width;
-            if (n < 1 || n > 2) return -1;
-            if (opt->width < 1 || opt->width > MAX_SIDE
-                || opt->height < 1 || opt->height > MAX_SIDE) {
-                fprintf(stderr, "mainjob: each side must be in 1..%d\n", MAX_SIDE);
-                return -1;
-            }
-            break;
-        }
-        case 't':
-            if (lookup(strategies, value, &opt->strategy)) return -1;
-            break;
-        case 'i':
-            if (lookup(single_images, value, &opt->single_image)) return -1;
-            break;
-        case 'f':
-            if (strcmp(value, "ubyte") == 0) opt->float_colour = 0;
-            else if (strcmp(value, "float") == 0) opt->float_colour = 1;
-            else return -1;
-            break;
-        case 'r':
-            opt->seed = (unsigned)strtoul(value, NULL, 10);
-            break;
-        case 'o':
-            opt->out_dir = value;
-            break;
-        default:
-            return -1;
-        }
+    char key[SCENE_STORE_KEY_MAX], path[PATH_SIZE], stem[32];
+    scene_render_stats st;
+    mj_render_key(&j->opt, j->size, j->rank, frame, key, sizeof(key));
+    snprintf(stem, sizeof(stem), "render_rank%d", j->rank);
+    if (j->opt.load_dir) {
+        double t0 = MPI_Wtime();
+        mj_path(path, sizeof(path), j->opt.load_dir, stem, frame, j->opt.frames, "bin");
+        if (scene_store_read(path, key, img) || img->width != j->opt.width
+            || img->height != j->opt.height)
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        *seconds = MPI_Wtime() - t0;
+        return;
     }
-    return 0;
-}
-
-/* mkdir -p */
-static int make_directory(const char *path)
-{
-    char partial[4096];
-    size_t i, n = strlen(path);
-    if (n == 0 || n >= sizeof(partial)) {
-        fprintf(stderr, "mainjob: bad output directory \"%s\"\n", path);
-        return -1;
+    if (scene_render_layered(&j->mine, cam, &j->tf, j->threads, img, &st)) {
+        fprintf(stderr, "mainjob: rank %d: render failed\n", j->rank);
+        MPI_Abort(MPI_COMM_WORLD, 1);
     }
-    for (i = 1; i <= n; ++i) {
-        if (path[i] != '/' && path[i] != '\0') continue;
-        memcpy(partial, path, i);
-        partial[i] = '\0';
-        if (mkdir(partial, 0777) != 0 && errno != EEXIST) {
-            perror(partial);
-            return -1;
-        }
+    *seconds = st.seconds;
+    if (img->num_layers == 0) {     /* keep the size for the store and EXR */
+        img->width = j->opt.width;
+        img->height = j->opt.height;
     }
-    return 0;
+    if (j->opt.save_dir) {
+        mj_path(path, sizeof(path), j->opt.save_dir, stem, frame, j->opt.frames, "bin");
+        if (scene_store_write(path, key, img)) MPI_Abort(MPI_COMM_WORLD, 1);
+    }
 }
 
-/* ---- pixels ---------------------------------------------------------- */
-
-static size_t colour_bytes(const options *opt)
+/* Rank 0: the ground truth of the frame into j->truth. */
+static double get_truth(job *j, const scene_camera *cam, int frame)
 {
-    return (size_t)opt->width*(size_t)opt->height*(opt->float_colour ? 16u : 4u);
+    char key[SCENE_STORE_KEY_MAX], path[PATH_SIZE];
+    scene_layered t;
+    double t0 = MPI_Wtime();
+    mj_render_key(&j->opt, j->size, -1, frame, key, sizeof(key));
+    if (j->opt.load_dir) {
+        mj_path(path, sizeof(path), j->opt.load_dir, "render_truth", frame, j->opt.frames, "bin");
+        if (scene_store_read(path, key, &t) || t.num_layers != 1
+            || t.width != j->opt.width || t.height != j->opt.height)
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        memcpy(j->truth, t.color, sizeof(float) * 4 * j->pixels);
+        scene_layered_free(&t);
+        return MPI_Wtime() - t0;
+    }
+    if (j->whole.num_pieces == 0) {
+        if (scene_domain_whole_threads(&j->vp, j->truth_threads, &j->whole))
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        j->run.truth_generate = MPI_Wtime() - t0;
+        t0 = MPI_Wtime();
+    }
+    if (scene_render_flat(&j->whole, cam, &j->tf, j->truth_threads, j->truth,
+                          j->truth_depth, NULL))
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    if (j->opt.save_dir) {
+        t.width = j->opt.width;
+        t.height = j->opt.height;
+        t.num_layers = 1;
+        t.color = j->truth;
+        t.depth = j->truth_depth;
+        mj_path(path, sizeof(path), j->opt.save_dir, "render_truth", frame, j->opt.frames, "bin");
+        if (scene_store_write(path, key, &t)) MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    return MPI_Wtime() - t0;
 }
 
-static double channel(const void *colour, int float_colour, size_t i)
+/* 1 if b holds exactly a's active fragments (a file keeps no empty slots). */
+static int same_fragments(const scene_layered *a, const scene_layered *b)
 {
-    return float_colour ? (double)((const float *)colour)[i]
-                        : ((const unsigned char *)colour)[i]/255.0;
-}
-
-/* Largest channel difference, in LSB for bytes; *num_pixels counts the
- * pixels that differ at all. */
-static double max_difference(const void *a, const void *b, int float_colour,
-                             size_t num, long *num_pixels)
-{
-    double worst = 0.0, scale = float_colour ? 1.0 : 255.0;
+    const size_t pixels = (size_t)a->width * (size_t)a->height;
     size_t p;
-    int c;
-    *num_pixels = 0;
-    for (p = 0; p < num; ++p) {
-        int differs = 0;
-        for (c = 0; c < 4; ++c) {
-            double d = fabs(channel(a, float_colour, 4*p + c)
-                            - channel(b, float_colour, 4*p + c))*scale;
-            if (d > 0.0) differs = 1;
-            if (d > worst) worst = d;
+    if (b->width != a->width || b->height != a->height || b->num_layers > a->num_layers)
+        return 0;
+    for (p = 0; p < pixels; p++) {
+        int l;
+        for (l = 0; l < a->num_layers; l++) {
+            const size_t sa = p * (size_t)a->num_layers + (size_t)l;
+            const size_t sb = p * (size_t)b->num_layers + (size_t)l;
+            const int in_a = a->color[sa * 4 + 3] != 0.0f;
+            const int in_b = l < b->num_layers && b->color[sb * 4 + 3] != 0.0f;
+            if (in_a != in_b) return 0;
+            if (!in_a) break;
+            if (memcmp(a->color + sa * 4, b->color + sb * 4, 4 * sizeof(float))
+                || memcmp(a->depth + sa, b->depth + sb, sizeof(float)))
+                return 0;
         }
-        *num_pixels += differs;
+    }
+    return 1;
+}
+
+/* Each rank's deep EXR; with -check-deep read back and compared. */
+static void write_deep(job *j, int frame, const scene_layered *img)
+{
+    char path[PATH_SIZE], stem[32];
+    scene_layered back;
+    if (j->opt.write != MJ_WRITE_ALL) return;
+    snprintf(stem, sizeof(stem), "rank%d_layers", j->rank);
+    mj_path(path, sizeof(path), j->opt.out_dir, stem, frame, j->opt.frames, "exr");
+    if (scene_exr_write_deep(path, img)) {
+        fprintf(stderr, "mainjob: rank %d: cannot write %s\n", j->rank, path);
+        j->run.failures++;
+        return;
+    }
+    if (!j->opt.check_deep) return;
+    if (scene_exr_read_deep(path, &back) || !same_fragments(img, &back)) {
+        fprintf(stderr, "mainjob: rank %d: %s does not read back as written\n", j->rank, path);
+        j->run.failures++;
+    }
+    scene_layered_free(&back);
+}
+
+static size_t worst_pixel(const float *a, const float *b, size_t pixels)
+{
+    size_t p, worst = 0;
+    double most = -1.0;
+    for (p = 0; p < 4 * pixels; p++) {
+        double d = fabs((double)a[p] - (double)b[p]);
+        if (d > most) {
+            most = d;
+            worst = p / 4;
+        }
     }
     return worst;
 }
 
-/* One byte channel of premultiplied front over back, rounded to nearest. */
-static unsigned char over_byte(unsigned front, unsigned back, unsigned front_alpha)
+/* Rank 0: errors, the checks and the pictures of a finished frame. */
+static void judge_frame(job *j, int frame, mj_frame *fr)
 {
-    unsigned v = front + (back*(255u - front_alpha) + 127u)/255u;
-    return (unsigned char)(v > 255u ? 255u : v);
+    const mj_options *o = &j->opt;
+    scene_image_error(j->lay, j->truth, j->pixels, &fr->err_layered[0], &fr->err_layered[1]);
+    scene_image_error(j->cls, j->truth, j->pixels, &fr->err_classic[0], &fr->err_classic[1]);
+    if (fr->layered.icet_error || fr->classic.icet_error) {
+        fprintf(stderr, "mainjob: frame %d: IceT reported an error (%s composite)\n", frame,
+                fr->layered.icet_error ? "layered" : "classic");
+        j->run.failures++;
+    }
+    if (fr->err_layered[1] > fr->bound) {
+        const size_t p = worst_pixel(j->lay, j->truth, j->pixels);
+        const float *a = j->lay + 4 * p, *b = j->truth + 4 * p;
+        fprintf(stderr, "mainjob: frame %d: layered max error %.3g exceeds %.3g; worst pixel"
+                " (%d, %d): %.6g %.6g %.6g %.6g, ground truth %.6g %.6g %.6g %.6g\n", frame,
+                fr->err_layered[1], fr->bound, (int)(p % (size_t)o->width),
+                (int)(p / (size_t)o->width), a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]);
+        j->run.failures++;
+    }
+    /* "Clearly larger": ten times the layered error (largest and RMSE)
+     * and above the layered bound. */
+    if (o->check_classic && !(fr->err_classic[1] > 10.0 * fr->err_layered[1]
+                              && fr->err_classic[1] > fr->bound
+                              && fr->err_classic[0] > 10.0 * fr->err_layered[0])) {
+        fprintf(stderr, "mainjob: frame %d: classic error (RMSE %.3g, max %.3g) is not clearly"
+                " larger than the layered one\n", frame, fr->err_classic[0], fr->err_classic[1]);
+        j->run.failures++;
+    }
+    if (o->write != MJ_WRITE_NONE && mj_write_frame_images(o, frame, j->truth, j->lay, j->cls)) {
+        fprintf(stderr, "mainjob: frame %d: cannot write the pictures\n", frame);
+        j->run.failures++;
+    }
 }
 
-/* back := front over back, for every pixel. */
-static void blend_under(const void *front, void *back, int float_colour,
-                        size_t num)
+static void run_frame(job *j, int frame)
 {
-    size_t p;
-    int c;
-    for (p = 0; p < num; ++p) {
-        if (float_colour) {
-            const float *f = (const float *)front + 4*p;
-            float *b = (float *)back + 4*p;
-            const float keep = 1.0f - f[3];
-            for (c = 0; c < 4; ++c) b[c] = f[c] + b[c]*keep;
-        } else {
-            const unsigned char *f = (const unsigned char *)front + 4*p;
-            unsigned char *b = (unsigned char *)back + 4*p;
-            for (c = 0; c < 4; ++c) b[c] = over_byte(f[c], b[c], f[3]);
+    const mj_options *o = &j->opt;
+    mj_frame *fr = &j->run.frames[frame];
+    scene_camera cam;
+    scene_layered img;
+    double mine[2], slowest[2], t0;
+    int L, r, *layers = j->rank == 0 ? (int *)alloc_or_die(j, sizeof(int) * (size_t)j->size)
+                                     : NULL;
+
+    fr->azimuth = o->azimuth + 360.0 * frame / o->frames;
+    if (scene_camera_orbit(&cam, j->vp.dim, o->width, o->height, fr->azimuth, o->elevation,
+                           o->distance, 1)
+        || scene_camera_zoom(&cam, o->zoom))
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    progress(j, "mainjob: frame %d/%d: ray casting...", frame + 1, o->frames);
+    get_render(j, &cam, frame, &img, &mine[0]);
+    t0 = MPI_Wtime();
+    if (img.num_layers > 0) scene_layered_flatten(&img, j->flat, NULL);
+    else memset(j->flat, 0, sizeof(float) * 4 * j->pixels);
+    mine[1] = MPI_Wtime() - t0;
+    MPI_Reduce(mine, slowest, 2, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+    fr->render = slowest[0];
+    fr->preblend = slowest[1];
+    L = img.num_layers;
+    MPI_Gather(&L, 1, MPI_INT, layers, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    progress(j, " %.2f s; compositing...", fr->render);
+
+    mj_composite_layered(o, &j->dec, &cam, &img, j->lay, &fr->layered);
+    scene_rank_order(&j->dec, &cam, j->order);
+    mj_composite_classic(o, &j->dec, &cam, j->flat, j->order, j->cls, &fr->classic);
+    write_deep(j, frame, &img);
+    scene_layered_free(&img);
+
+    if (j->rank == 0) {
+        int total = 0;
+        for (r = 0; r < j->size; r++) {
+            total += layers[r];
+            if (layers[r] > j->run.layers[r]) j->run.layers[r] = layers[r];
         }
+        if (total > j->run.total_layers) j->run.total_layers = total;
+        fr->bound = mj_layered_bound(total, o->float_colour);
+        progress(j, " ground truth...");
+        fr->truth = get_truth(j, &cam, frame);
+        progress(j, " %.2f s; writing...", fr->truth);
+        judge_frame(j, frame, fr);
+        progress(j, " done\n");
     }
+    free(layers);
+    MPI_Barrier(MPI_COMM_WORLD);
 }
 
-/* Writes premultiplied colour flattened over the background, top row
- * first.  Returns 0 or -1. */
-static int write_picture(const options *opt, const char *name, const void *colour)
+static void set_up(job *j)
 {
-    const int w = opt->width, h = opt->height;
-    unsigned char *rgba = malloc((size_t)w*(size_t)h*4);
-    char path[4200];
-    int x, y, c, rc;
-
-    if (rgba == NULL) {
-        fprintf(stderr, "mainjob: out of memory\n");
-        return -1;
+    const mj_options *o = &j->opt;
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    double t0, t, slowest = 0.0;
+    if (ncpu < 1) ncpu = 1;
+    /* The ranks share the cores; rank 0 has them all for the ground truth. */
+    j->threads = o->threads > 0 ? o->threads : (ncpu > j->size ? (int)(ncpu / j->size) : 1);
+    j->truth_threads = o->threads > 0 ? o->threads : (int)ncpu;
+    scene_volume_params_default(&j->vp);
+    memcpy(j->vp.dim, o->vol, sizeof(j->vp.dim));
+    j->vp.seed = o->seed;
+    if (scene_volume_params_check(&j->vp)
+        || scene_decomp_create(j->vp.dim, o->blocks, j->size, o->assign, o->seed, &j->dec)
+        || scene_tf_default(&j->tf, o->step, o->opacity)) {
+        if (j->rank == 0) fprintf(stderr, "mainjob: bad volume, blocks or transfer function\n");
+        MPI_Abort(MPI_COMM_WORLD, 2);
     }
-    for (y = 0; y < h; ++y) {
-        for (x = 0; x < w; ++x) {
-            const size_t src = 4*((size_t)y*(size_t)w + (size_t)x);
-            unsigned char *dst = rgba + 4*((size_t)(h - 1 - y)*(size_t)w + (size_t)x);
-            const double alpha = channel(colour, opt->float_colour, src + 3);
-            for (c = 0; c < 3; ++c) {
-                double v = channel(colour, opt->float_colour, src + c)
-                         + background[c]*(1.0 - alpha);
-                v = v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
-                dst[c] = (unsigned char)lround(255.0*v);
-            }
-            dst[3] = 255;
-        }
+    if (j->rank == 0) {
+        if (mj_make_directory(o->out_dir) || (o->save_dir && mj_make_directory(o->save_dir)))
+            MPI_Abort(MPI_COMM_WORLD, 1);
     }
-    snprintf(path, sizeof(path), "%s/%s", opt->out_dir, name);
-    rc = png_write_rgba(path, rgba, w, h);
-    if (rc == 0) printf("mainjob: wrote %s (%d x %d)\n", path, w, h);
-    free(rgba);
-    return rc;
-}
-
-/* ---- one composite ------------------------------------------------------ */
-
-typedef struct pass_result {
-    double render_time, composite_time;  /* slowest rank */
-    int failures;
-} pass_result;
-
-/* Renders this rank's piece for `pass` and composites it; rank 0 copies the
- * final colour into `result`. */
-static pass_result composite_pass(const options *opt, const scene *s,
-                                  const scene_camera *cam, int pass,
-                                  const int *order, void *result)
-{
-    const size_t num = (size_t)opt->width*(size_t)opt->height;
-    int rank;
-    const int blend = pass == SCENE_PASS_BLEND;
-    const IceTEnum format = opt->float_colour ? ICET_IMAGE_COLOR_RGBA_FLOAT
-                                              : ICET_IMAGE_COLOR_RGBA_UBYTE;
-    static const IceTFloat transparent[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
-    pass_result out = { 0.0, 0.0, 0 };
-    double projection[16], modelview[16], box[6], times[2], t0;
-    void *colour = malloc(colour_bytes(opt));
-    float *depth = blend ? NULL : malloc(num*sizeof(float));
-    IceTImage image;
-
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    if (colour == NULL || (!blend && depth == NULL)) {
-        fprintf(stderr, "mainjob: rank %d: out of memory\n", rank);
+    MPI_Barrier(MPI_COMM_WORLD);
+    j->pixels = (size_t)o->width * (size_t)o->height;
+    j->flat = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
+    j->order = (int *)alloc_or_die(j, sizeof(int) * (size_t)j->size);
+    j->run.opt = o;
+    j->run.num_ranks = j->size;
+    j->run.face_contacts = scene_decomp_face_contacts(&j->dec, -1);
+    j->run.order = j->order;
+    j->run.frames = (mj_frame *)calloc((size_t)o->frames, sizeof(mj_frame));
+    j->run.layers = (int *)calloc((size_t)j->size, sizeof(int));
+    if (!j->run.frames || !j->run.layers) MPI_Abort(MPI_COMM_WORLD, 1);
+    if (j->rank == 0) {
+        j->lay = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
+        j->cls = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
+        j->truth = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
+        j->truth_depth = (float *)alloc_or_die(j, sizeof(float) * j->pixels);
+    }
+    if (o->load_dir) return;
+    progress(j, "mainjob: generating the volume's blocks...");
+    t0 = MPI_Wtime();
+    if (scene_domain_for_rank(&j->vp, &j->dec, j->rank, &j->mine)) {
+        fprintf(stderr, "mainjob: rank %d: cannot generate its blocks\n", j->rank);
         MPI_Abort(MPI_COMM_WORLD, 1);
     }
-    scene_matrices(cam, projection, modelview);
-    t0 = icetWallTime();
-    if (scene_render(s, cam, rank, pass, opt->float_colour, colour, depth)) {
-        MPI_Abort(MPI_COMM_WORLD, 1);
+    t = MPI_Wtime() - t0;
+    MPI_Reduce(&t, &slowest, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+    progress(j, " %.2f s\n", slowest);
+    if (j->rank == 0) {
+        int f;
+        for (f = 0; f < o->frames; f++) j->run.frames[f].generate = slowest;
     }
-    times[0] = icetWallTime() - t0;
-
-    icetSetColorFormat(format);
-    icetSetDepthFormat(blend ? ICET_IMAGE_DEPTH_NONE : ICET_IMAGE_DEPTH_FLOAT);
-    if (blend) {
-        IceTInt ranks[64];
-        int i;
-        for (i = 0; i < s->num_pieces; ++i) ranks[i] = order[i];
-        icetCompositeMode(ICET_COMPOSITE_MODE_BLEND); /* translucent */
-        icetCompositeOrder(ranks);
-        icetEnable(ICET_ORDERED_COMPOSITE);
-    } else {
-        icetCompositeMode(ICET_COMPOSITE_MODE_Z_BUFFER); /* opaque */
-        icetDisable(ICET_ORDERED_COMPOSITE);
-    }
-    scene_piece_bounds(s, rank, pass, box);
-    icetBoundingBoxd(box[0], box[1], box[2], box[3], box[4], box[5]);
-
-    t0 = icetWallTime();
-    image = icetCompositeImage(colour, depth, NULL, projection, modelview,
-                               blend ? transparent : background);
-    times[1] = icetWallTime() - t0;
-    if (icetGetError() != ICET_NO_ERROR) {
-        fprintf(stderr, "mainjob: rank %d: IceT reported a problem in the %s pass\n",
-                rank, blend ? "blend" : "z-buffer");
-        ++out.failures;
-    }
-    if (rank == 0) {
-        if (icetImageIsNull(image) || icetImageGetWidth(image) != opt->width
-            || icetImageGetHeight(image) != opt->height) {
-            fprintf(stderr, "mainjob: the composite is not a %d x %d image\n",
-                    opt->width, opt->height);
-            memset(result, 0, colour_bytes(opt));
-            ++out.failures;
-        } else if (opt->float_colour) {
-            icetImageCopyColorf(image, result, format);
-        } else {
-            icetImageCopyColorub(image, result, format);
-        }
-    }
-    {
-        double slowest[2];
-        MPI_Reduce(times, slowest, 2, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
-        out.render_time = slowest[0];
-        out.composite_time = slowest[1];
-    }
-    free(depth);
-    free(colour);
-    return out;
 }
 
-/* ---- rank 0's serial renders and checks ------------------------------------ */
-
-/* The whole scene alone; misses get the background IceT writes. */
-static int serial_zbuffer(const options *opt, const scene *s,
-                          const scene_camera *cam, void *colour)
+static void tear_down(job *j)
 {
-    const size_t num = (size_t)opt->width*(size_t)opt->height;
-    float *depth = malloc(num*sizeof(float));
-    size_t p;
-    int c;
-    if (depth == NULL || scene_render(s, cam, -1, SCENE_PASS_OPAQUE,
-                                      opt->float_colour, colour, depth)) {
-        free(depth);
-        return -1;
-    }
-    for (p = 0; p < num; ++p) {
-        if (depth[p] < 1.0f) continue;
-        for (c = 0; c < 4; ++c) {
-            if (opt->float_colour) {
-                ((float *)colour)[4*p + c] = background[c];
-            } else {
-                ((unsigned char *)colour)[4*p + c] =
-                    (unsigned char)(255.0f*background[c]);
-            }
-        }
-    }
-    free(depth);
-    return 0;
-}
-
-/* Every piece rendered in turn and blended front to back. */
-static int serial_blend(const options *opt, const scene *s,
-                        const scene_camera *cam, const int *order, void *colour)
-{
-    const size_t num = (size_t)opt->width*(size_t)opt->height;
-    void *piece = malloc(colour_bytes(opt));
-    int k;
-    if (piece == NULL) return -1;
-    memset(colour, 0, colour_bytes(opt));
-    for (k = s->num_pieces - 1; k >= 0; --k) {
-        if (scene_render(s, cam, order[k], SCENE_PASS_BLEND,
-                         opt->float_colour, piece, NULL)) {
-            free(piece);
-            return -1;
-        }
-        blend_under(piece, colour, opt->float_colour, num);
-    }
-    free(piece);
-    return 0;
-}
-
-static int check_and_write(const options *opt, const scene *s,
-                           const scene_camera *cam, const int *order,
-                           const void *zbuffer, const void *blended)
-{
-    const size_t num = (size_t)opt->width*(size_t)opt->height;
-    const int blends = s->num_pieces - 1;
-    const double allowed = blends*(opt->float_colour ? ldexp(1.0, -20) : 1.0);
-    const char *unit = opt->float_colour ? "" : " LSB";
-    void *serial = malloc(colour_bytes(opt));
-    void *whole = malloc(colour_bytes(opt));
-    double diff;
-    long pixels;
-    int failures = 0;
-
-    if (serial == NULL || whole == NULL || make_directory(opt->out_dir)) {
-        free(serial); free(whole);
-        return 1;
-    }
-    if (serial_zbuffer(opt, s, cam, serial)) {
-        ++failures;
-        goto done;
-    }
-    diff = max_difference(zbuffer, serial, opt->float_colour, num, &pixels);
-    printf("mainjob: z-buffer composite vs serial render: max difference %g%s"
-           " (%ld pixels differ), required 0\n", diff, unit, pixels);
-    if (diff != 0.0) ++failures;
-    failures += write_picture(opt, "classic_zbuffer.png", zbuffer) != 0;
-    failures += write_picture(opt, "serial_zbuffer.png", serial) != 0;
-
-    if (serial_blend(opt, s, cam, order, serial)) {
-        ++failures;
-        goto done;
-    }
-    diff = max_difference(blended, serial, opt->float_colour, num, &pixels);
-    printf("mainjob: blend composite vs serial blend of the pieces: max difference"
-           " %g%s (%ld pixels differ), allowed %g (%d blends)\n",
-           diff, unit, pixels, allowed, blends);
-    if (diff > allowed) ++failures;
-    if (scene_render(s, cam, -1, SCENE_PASS_BLEND, opt->float_colour, whole, NULL) == 0) {
-        diff = max_difference(blended, whole, opt->float_colour, num, &pixels);
-        printf("mainjob: blend composite vs whole scene cast at once: max difference"
-               " %g%s (%ld pixels; not checked: each piece rounds on its own)\n",
-               diff, unit, pixels);
-    }
-    failures += write_picture(opt, "classic_blend.png", blended) != 0;
-    failures += write_picture(opt, "serial_blend.png", serial) != 0;
-done:
-    free(serial);
-    free(whole);
-    return failures;
+    scene_domain_free(&j->mine);
+    scene_domain_free(&j->whole);
+    scene_decomp_free(&j->dec);
+    free(j->flat);
+    free(j->lay);
+    free(j->cls);
+    free(j->truth);
+    free(j->truth_depth);
+    free(j->order);
+    free(j->run.frames);
+    free(j->run.layers);
 }
 
 int main(int argc, char **argv)
 {
-    options opt;
-    scene s;
-    scene_camera cam;
-    int rank, num_ranks, failures = 0, total_failures = 0, i;
-    int *order;
-    void *zbuffer = NULL, *blended = NULL;
-    pass_result z, b;
-    IceTCommunicator world;
+    job j;
+    IceTCommunicator comm;
     IceTContext context;
+    int f, failures = 0;
 
     MPI_Init(&argc, &argv);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &num_ranks);
-    if (parse_options(argc, argv, &opt)) {
-        if (rank == 0) usage(argv[0]);
+    memset(&j, 0, sizeof(j));
+    MPI_Comm_rank(MPI_COMM_WORLD, &j.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &j.size);
+    if (mj_parse_options(argc, argv, &j.opt, j.rank == 0)) {
+        if (j.rank == 0) mj_usage(argv[0]);
         MPI_Finalize();
         return 2;
     }
-    if (num_ranks > 64) {
-        if (rank == 0) fprintf(stderr, "mainjob: at most 64 ranks\n");
-        MPI_Finalize();
-        return 2;
+    set_up(&j);
+    comm = icetCreateMPICommunicator(MPI_COMM_WORLD);    /* IceT keeps a duplicate */
+    context = icetCreateContext(comm);
+    icetDestroyMPICommunicator(comm);
+    mj_icet_setup(&j.opt);
+    {
+        IceTBoolean ordering = ICET_TRUE;
+        icetGetBooleanv(ICET_STRATEGY_SUPPORTS_ORDERING, &ordering);
+        j.run.unordered = !ordering;
     }
-    order = malloc((size_t)num_ranks*sizeof(int));
-    if (order == NULL || scene_build(&s, num_ranks, opt.seed)) {
-        MPI_Abort(MPI_COMM_WORLD, 1);
-    }
-    scene_camera_init(&cam, opt.width, opt.height);
-    scene_visibility_order(&s, &cam, order);
-    if (rank == 0) {
-        zbuffer = malloc(colour_bytes(&opt));
-        blended = malloc(colour_bytes(&opt));
-        if (zbuffer == NULL || blended == NULL) MPI_Abort(MPI_COMM_WORLD, 1);
-    }
+    if (icetGetError() != ICET_NO_ERROR) j.run.failures++;
 
-    world = icetCreateMPICommunicator(MPI_COMM_WORLD);
-    context = icetCreateContext(world);
-    icetDestroyMPICommunicator(world);
-    icetResetTiles();
-    icetAddTile(0, 0, opt.width, opt.height, 0);
-    icetStrategy(opt.strategy);
-    icetSingleImageStrategy(opt.single_image);
-    if (icetGetError() != ICET_NO_ERROR) ++failures;
+    for (f = 0; f < j.opt.frames; f++) run_frame(&j, f);
 
-    if (rank == 0) {
-        printf("mainjob: %d ranks, %d x %d %s, strategy %s, single-image strategy %s\n",
-               num_ranks, opt.width, opt.height,
-               opt.float_colour ? "RGBA_FLOAT" : "RGBA_UBYTE",
-               icetGetStrategyName(), icetGetSingleImageStrategyName());
-        printf("mainjob: scene seed %u: %d x %d pieces, %d objects; visibility order",
-               opt.seed, s.grid[0], s.grid[1], s.num_objects);
-        for (i = 0; i < num_ranks; ++i) printf(" %d", order[i]);
-        printf(" (front first)\n");
-    }
-    z = composite_pass(&opt, &s, &cam, SCENE_PASS_OPAQUE, order, zbuffer);
-    b = composite_pass(&opt, &s, &cam, SCENE_PASS_BLEND, order, blended);
-    failures += z.failures + b.failures;
-    if (rank == 0) {
-        printf("mainjob: z-buffer pass: render %.3f s, icetCompositeImage %.3f s"
-               " (slowest rank)\n", z.render_time, z.composite_time);
-        printf("mainjob: blend pass:    render %.3f s, icetCompositeImage %.3f s"
-               " (slowest rank)\n", b.render_time, b.composite_time);
-        failures += check_and_write(&opt, &s, &cam, order, zbuffer, blended);
-    }
     icetDestroyContext(context);
-    MPI_Reduce(&failures, &total_failures, 1, MPI_INT, MPI_SUM, 0, MPI_COMM_WORLD);
-    if (rank == 0) {
-        if (total_failures) {
-            printf("mainjob: FAILED (%d problems)\n", total_failures);
-        } else {
-            printf("mainjob: ok; pictures in %s\n", opt.out_dir);
-        }
+    MPI_Reduce(&j.run.failures, &failures, 1, MPI_INT, MPI_SUM, 0, MPI_COMM_WORLD);
+    if (j.rank == 0) {
+        j.run.failures = failures;
+        mj_print_report(&j.run);
+        if (mj_write_json(&j.run)) failures++;
+        if (failures) printf("mainjob: FAILED (%d problems)\n", failures);
+        else printf("mainjob: ok; pictures and report.json in %s\n", j.opt.out_dir);
     }
-    free(zbuffer);
-    free(blended);
-    free(order);
-    scene_free(&s);
+    MPI_Bcast(&failures, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    tear_down(&j);
     MPI_Finalize();
-    return total_failures ? 1 : 0;
+    return failures ? 1 : 0;
 }

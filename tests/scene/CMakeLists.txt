@@ -17,7 +17,7 @@ if(NOT SCENE_OPENEXR_FOUND OR NOT PNG_FOUND OR NOT Threads_FOUND)
 endif()
 
 add_library(icetScene STATIC
-  volume.c decomposition.c camera.c raycast.c compare.c exr_io.c png_io.c)
+  volume.c decomposition.c camera.c raycast.c compare.c exr_io.c png_io.c store.c)
 target_include_directories(icetScene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # clock_gettime and sysconf under -std=c99.
 target_compile_definitions(icetScene PRIVATE _POSIX_C_SOURCE=200809L)

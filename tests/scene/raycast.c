@@ -57,7 +57,7 @@ int scene_tf_range_empty(const scene_tf *tf, float lo, float hi)
 /* ---- domains --------------------------------------------------------------- */
 
 static int make_piece(const scene_volume_params *p, int block, const int lo[3],
-                      const int hi[3], scene_piece *out)
+                      const int hi[3], int threads, scene_piece *out)
 {
     int dim[3], a;
     for (a = 0; a < 3; a++) {
@@ -66,7 +66,7 @@ static int make_piece(const scene_volume_params *p, int block, const int lo[3],
         dim[a] = hi[a] - lo[a] + 1;
     }
     out->block = block;
-    return scene_volume_generate(p, lo, dim, &out->brick);
+    return scene_volume_generate_threads(p, lo, dim, threads, &out->brick);
 }
 
 int scene_domain_for_rank(const scene_volume_params *p, const scene_decomp *d,
@@ -88,7 +88,7 @@ int scene_domain_for_rank(const scene_volume_params *p, const scene_decomp *d,
         int lo[3], hi[3];
         scene_decomp_block_box(d, ids[i], lo, hi);
         out->num_pieces = i + 1;
-        if (make_piece(p, ids[i], lo, hi, &out->pieces[i])) {
+        if (make_piece(p, ids[i], lo, hi, 1, &out->pieces[i])) {
             free(ids);
             scene_domain_free(out);
             return -1;
@@ -100,6 +100,11 @@ int scene_domain_for_rank(const scene_volume_params *p, const scene_decomp *d,
 
 int scene_domain_whole(const scene_volume_params *p, scene_domain *out)
 {
+    return scene_domain_whole_threads(p, 1, out);
+}
+
+int scene_domain_whole_threads(const scene_volume_params *p, int threads, scene_domain *out)
+{
     int lo[3] = {0, 0, 0}, hi[3], a;
     if (!out) return -1;
     memset(out, 0, sizeof(*out));
@@ -108,7 +113,7 @@ int scene_domain_whole(const scene_volume_params *p, scene_domain *out)
     out->pieces = (scene_piece *)calloc(1, sizeof(scene_piece));
     if (!out->pieces) return -1;
     out->num_pieces = 1;
-    if (make_piece(p, -1, lo, hi, &out->pieces[0])) {
+    if (make_piece(p, -1, lo, hi, threads, &out->pieces[0])) {
         scene_domain_free(out);
         return -1;
     }
@@ -129,11 +134,13 @@ void scene_domain_free(scene_domain *dom)
 typedef struct prepared {
     const scene_brick *brick;
     float lo[3], hi[3];          /* owned box [lo, hi) */
+    float alo[3], ahi[3];        /* inside it, every cell that can show */
     int x0, x1, y0, y1;          /* screen rectangle, inclusive */
 } prepared;
 
 typedef struct segment {
     long first, last;            /* sample indices, inclusive */
+    long mfirst, mlast;          /* those that may have opacity */
     int piece;
 } segment;
 
@@ -148,6 +155,62 @@ typedef struct job {
     int max_layers;
     long long samples, fragments;
 } job;
+
+/* The box of cells that can show: per axis, the cell slabs whose two node
+ * planes are not empty under the transfer function.  Samples outside it
+ * have opacity exactly 0 and add nothing, so skipping them changes no bit.
+ * Returns 0 if no cell can show. */
+static int active_box(const scene_brick *b, const scene_tf *tf, const float lo[3],
+                      float alo[3], float ahi[3])
+{
+    float *pmin[3], *pmax[3];
+    const int nx = b->dim[0], ny = b->dim[1], nz = b->dim[2];
+    int a, i, j, k, any = 1;
+    size_t idx = 0;
+    for (a = 0; a < 3; a++) {
+        pmin[a] = (float *)malloc(sizeof(float) * (size_t)b->dim[a]);
+        pmax[a] = (float *)malloc(sizeof(float) * (size_t)b->dim[a]);
+    }
+    for (a = 0; a < 3; a++) {
+        if (!pmin[a] || !pmax[a]) {
+            /* No memory: every cell may show (still exact, only slower). */
+            for (a = 0; a < 3; a++) {
+                free(pmin[a]); free(pmax[a]);
+                alo[a] = lo[a];
+                ahi[a] = lo[a] + (float)(b->dim[a] - 1);
+            }
+            return 1;
+        }
+        for (i = 0; i < b->dim[a]; i++) { pmin[a][i] = 2.0f; pmax[a][i] = -1.0f; }
+    }
+    for (k = 0; k < nz; k++)
+        for (j = 0; j < ny; j++)
+            for (i = 0; i < nx; i++) {
+                const float v = b->data[idx++];
+                if (v < pmin[0][i]) pmin[0][i] = v;
+                if (v > pmax[0][i]) pmax[0][i] = v;
+                if (v < pmin[1][j]) pmin[1][j] = v;
+                if (v > pmax[1][j]) pmax[1][j] = v;
+                if (v < pmin[2][k]) pmin[2][k] = v;
+                if (v > pmax[2][k]) pmax[2][k] = v;
+            }
+    for (a = 0; a < 3; a++) {
+        int c0 = -1, c1 = -1;
+        for (i = 0; i + 1 < b->dim[a]; i++) {
+            float l = pmin[a][i] < pmin[a][i + 1] ? pmin[a][i] : pmin[a][i + 1];
+            float h = pmax[a][i] > pmax[a][i + 1] ? pmax[a][i] : pmax[a][i + 1];
+            if (scene_tf_range_empty(tf, l, h)) continue;
+            if (c0 < 0) c0 = i;
+            c1 = i;
+        }
+        if (c0 < 0) any = 0;
+        alo[a] = lo[a] + (float)(c0 < 0 ? 0 : c0);
+        ahi[a] = lo[a] + (float)(c0 < 0 ? 0 : c1 + 1);
+        free(pmin[a]);
+        free(pmax[a]);
+    }
+    return any;
+}
 
 static int owns(const prepared *pp, const float o[3], const float d[3], float t)
 {
@@ -188,6 +251,32 @@ static int piece_range(const prepared *pp, const float o[3], const float d[3],
     *first = k0;
     *last = k1;
     return 1;
+}
+
+/* Of first..last, the samples that may lie in the active box: the slab
+ * interval widened by one sample each side (the positions are rounded). */
+static void march_range(const prepared *pp, const float o[3], const float d[3],
+                        float step, long first, long last, long *mfirst, long *mlast)
+{
+    double tin = 0.0, tout = 1e30;
+    long k0, k1;
+    int a;
+    for (a = 0; a < 3; a++) {
+        if (d[a] == 0.0f) {
+            if (o[a] < pp->alo[a] || o[a] > pp->ahi[a]) { *mfirst = 1; *mlast = 0; return; }
+        } else {
+            double t1 = ((double)pp->alo[a] - o[a]) / d[a];
+            double t2 = ((double)pp->ahi[a] - o[a]) / d[a];
+            if (t1 > t2) { double t = t1; t1 = t2; t2 = t; }
+            if (t1 > tin) tin = t1;
+            if (t2 < tout) tout = t2;
+        }
+    }
+    if (tout < tin) { *mfirst = 1; *mlast = 0; return; }
+    k0 = (long)ceil(tin / step) - 1;
+    k1 = (long)floor(tout / step) + 1;
+    *mfirst = k0 > first ? k0 : first;
+    *mlast = k1 < last ? k1 : last;
 }
 
 /* Front to back over samples first..last of one piece; acc is RGBA. */
@@ -261,6 +350,8 @@ static int ray_segments(const job *jb, const int *cand, int ncand, int x,
         segs[j].first = first;
         segs[j].last = last;
         segs[j].piece = cand[c];
+        if (!jb->counting)
+            march_range(pp, o, d, jb->tf->step, first, last, &segs[j].mfirst, &segs[j].mlast);
         n++;
     }
     return n;
@@ -298,8 +389,10 @@ static void *run_job(void *arg)
                 double acc[4], p[3];
                 float *col;
                 int a;
-                jb->samples += march(&jb->pieces[sg->piece], jb->tf, o, d,
-                                     jb->tf->step, sg->first, sg->last, acc);
+                acc[0] = acc[1] = acc[2] = acc[3] = 0.0;
+                if (sg->mfirst <= sg->mlast)
+                    jb->samples += march(&jb->pieces[sg->piece], jb->tf, o, d,
+                                         jb->tf->step, sg->mfirst, sg->mlast, acc);
                 if ((float)acc[3] == 0.0f) continue;
                 col = jb->out->color + (base + l) * 4;
                 for (a = 0; a < 4; a++) col[a] = (float)acc[a];
@@ -401,6 +494,10 @@ int scene_render_layered(const scene_domain *dom, const scene_camera *cam,
         for (a = 0; a < 3; a++) {
             pp->lo[a] = (float)sp->lo[a];
             pp->hi[a] = (float)sp->hi[a];
+        }
+        if (!active_box(&sp->brick, tf, pp->lo, pp->alo, pp->ahi)) {
+            empty++;
+            continue;
         }
         screen_rect(cam, pp);
         if (pp->x0 <= pp->x1 && pp->y0 <= pp->y1) np++;

@@ -30,7 +30,10 @@
  *
  * Cost: pieces empty under the transfer function are dropped before
  * rendering; every piece has a screen rectangle and rows/pixels outside all
- * rectangles are not traced; rows are spread over pthreads.
+ * rectangles are not traced; inside a piece only the samples within its
+ * active box (the cell slabs not empty under the transfer function) are
+ * taken - the others have opacity exactly 0, so no bit changes; rows are
+ * spread over pthreads.
  */
 #ifndef SCENE_RAYCAST_H
 #define SCENE_RAYCAST_H
@@ -72,6 +75,8 @@ int scene_domain_for_rank(const scene_volume_params *p, const scene_decomp *d,
                           int rank, scene_domain *out);
 /* The whole volume as one piece (the ground truth's domain). */
 int scene_domain_whole(const scene_volume_params *p, scene_domain *out);
+/* The same, generated on `threads` threads (<= 1: one). */
+int scene_domain_whole_threads(const scene_volume_params *p, int threads, scene_domain *out);
 void scene_domain_free(scene_domain *dom);
 
 typedef struct scene_layered {

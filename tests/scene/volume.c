@@ -7,6 +7,7 @@
 #include "volume.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -262,6 +263,78 @@ int scene_volume_generate(const scene_volume_params *p, const int lo[3],
     out->data = data;
     out->min = lo_v;
     out->max = hi_v;
+    return 0;
+}
+
+/* ---- the same, z slabs on several threads --------------------------------- */
+
+typedef struct slab_task {
+    const scene_volume_params *p;
+    int lo[3], dim[3], rc;
+    scene_brick brick;
+} slab_task;
+
+static void *slab_run(void *arg)
+{
+    slab_task *t = (slab_task *)arg;
+    t->rc = scene_volume_generate(t->p, t->lo, t->dim, &t->brick);
+    return NULL;
+}
+
+int scene_volume_generate_threads(const scene_volume_params *p, const int lo[3],
+                                  const int dim[3], int threads, scene_brick *out)
+{
+    slab_task tasks[64];
+    pthread_t tids[64];
+    int started[64], n, t, a, rc = 0;
+    size_t count = 1, at = 0, slab;
+    if (!out) return -1;
+    memset(out, 0, sizeof(*out));
+    if (!p || !lo || !dim) return -1;
+    n = threads > 64 ? 64 : threads;
+    if (n > dim[2] / 2) n = dim[2] / 2;
+    if (n <= 1) return scene_volume_generate(p, lo, dim, out);
+    for (a = 0; a < 3; a++) {
+        if (dim[a] < 1) return -1;
+        count *= (size_t)dim[a];
+    }
+    /* Values depend on the global index only, so slabs join seamlessly. */
+    for (t = 0; t < n; t++) {
+        int z0 = (int)((long long)dim[2] * t / n), z1 = (int)((long long)dim[2] * (t + 1) / n);
+        memset(&tasks[t], 0, sizeof(tasks[t]));
+        tasks[t].p = p;
+        memcpy(tasks[t].lo, lo, sizeof(tasks[t].lo));
+        memcpy(tasks[t].dim, dim, sizeof(tasks[t].dim));
+        tasks[t].lo[2] = lo[2] + z0;
+        tasks[t].dim[2] = z1 - z0;
+    }
+    for (t = 1; t < n; t++) started[t] = pthread_create(&tids[t], NULL, slab_run, &tasks[t]) == 0;
+    slab_run(&tasks[0]);
+    for (t = 1; t < n; t++) {
+        if (started[t]) pthread_join(tids[t], NULL);
+        else slab_run(&tasks[t]);
+    }
+    for (t = 0; t < n; t++) rc |= tasks[t].rc;
+    out->data = rc ? NULL : (float *)malloc(count * sizeof(float));
+    if (out->data) {
+        out->min = tasks[0].brick.min;
+        out->max = tasks[0].brick.max;
+        for (t = 0; t < n; t++) {
+            const scene_brick *b = &tasks[t].brick;
+            slab = (size_t)b->dim[0] * b->dim[1] * b->dim[2];
+            memcpy(out->data + at, b->data, slab * sizeof(float));
+            at += slab;
+            if (b->min < out->min) out->min = b->min;
+            if (b->max > out->max) out->max = b->max;
+        }
+        memcpy(out->lo, lo, sizeof(out->lo));
+        memcpy(out->dim, dim, sizeof(out->dim));
+    }
+    for (t = 0; t < n; t++) scene_brick_free(&tasks[t].brick);
+    if (!out->data) {
+        memset(out, 0, sizeof(*out));
+        return -1;
+    }
     return 0;
 }
 

@@ -43,6 +43,10 @@ typedef struct scene_brick {
  * when memory runs out (then *out is zeroed). */
 int scene_volume_generate(const scene_volume_params *p, const int lo[3],
                           const int dim[3], scene_brick *out);
+/* The same box generated as `threads` z slabs at once (bitwise the same
+ * result; needs twice the memory while it joins them). */
+int scene_volume_generate_threads(const scene_volume_params *p, const int lo[3],
+                                  const int dim[3], int threads, scene_brick *out);
 void scene_brick_free(scene_brick *b);
 
 /* FNV-1a 64 over the data bytes and the box: equal bricks, equal sums. */
