@@ -300,7 +300,7 @@ void ref_blend_fragments(IceTEnum cformat, const void *colors,
     }
     for (i = n - 1; i >= 0; i--) {
         ref_image one;
-        double c[4];
+        double c[4] = { 0.0, 0.0, 0.0, 0.0 };  /* set by the import */
         one.width = one.height = 1;
         one.color = c;
         one.depth = NULL;
