@@ -63,6 +63,11 @@ endif()
 install(FILES ${ICET_PUBLIC_HEADERS}
   DESTINATION ${ICET_INSTALL_INCLUDE_DIR} COMPONENT Development)
 
+# Reference pages of the layered interface (doc/man).
+file(GLOB icet_man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/doc/man/*.3)
+install(FILES ${icet_man_pages}
+  DESTINATION ${ICET_INSTALL_MAN_DIR}/man3 COMPONENT Development)
+
 # Only our own export set is ours to install; a parent project that gathers
 # IceT's targets into its export set installs that itself.
 if(ICET_INSTALL_EXPORT_NAME STREQUAL "IceTTargets" AND NOT ICET_INSTALL_NO_RUNTIME)

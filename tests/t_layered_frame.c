@@ -1,6 +1,8 @@
 /* ranks: 1 2 3 4 5 8 */
 /* t_layered_frame.c - icetCompositeLayeredImage against the serial
- * reference, with SEQUENTIAL and every single-image strategy.
+ * reference, with every multi-tile strategy and, for those that use one
+ * (SEQUENTIAL, REDUCE), every single-image strategy; one to three tiles,
+ * displayed by rank 0 or by others, one of them drawn by nobody.
  *
  * A scene is a list of fragments per pixel (premultiplied colour, depth
  * on a few levels so that equal depths occur across ranks).  Fragments
@@ -55,9 +57,69 @@ typedef struct {
     int use_viewports;
     int colored_bg;
     int interlace;
-    int two_tiles;           /* left half on rank 0, right half on rank 1 */
+    int layout;              /* a LAYOUT_* */
     unsigned long long seed;
+    int options;             /* OPT_* bits */
 } scene_case;
+
+/* Ordered compositing with a rotated order (which must change nothing);
+ * ICET_COLLECT_IMAGES off (one tile: each rank checks the pixels it
+ * keeps, ICET_VALID_PIXELS_*). */
+#define OPT_ORDERED     1
+#define OPT_NO_COLLECT  2
+
+/* Tiles are columns of the image.  HALVES: left half on rank 0, right half
+ * on rank 1.  HALVES_LAST: displayed by the last two ranks.  THIRDS: three
+ * columns on the last rank, rank 0 and rank 1; every valid viewport (and
+ * so every fragment that counts) is left of the third column, which
+ * nobody draws into.  A layout needing more ranks than there are falls
+ * back to one tile on rank 0. */
+enum { LAYOUT_ONE, LAYOUT_HALVES, LAYOUT_HALVES_LAST, LAYOUT_THIRDS };
+#define MAX_TILES 3
+
+typedef struct {
+    int num;
+    int x0[MAX_TILES], w[MAX_TILES], display[MAX_TILES];
+} tile_layout;
+
+static void layout_of(const scene_case *c, int num_ranks, tile_layout *t)
+{
+    int layout = c->layout;
+    if ((layout == LAYOUT_HALVES || layout == LAYOUT_HALVES_LAST)
+        && num_ranks < 2) {
+        layout = LAYOUT_ONE;
+    }
+    if (layout == LAYOUT_THIRDS && num_ranks < 3) layout = LAYOUT_ONE;
+    t->num = 1;
+    t->x0[0] = 0;
+    t->w[0] = c->width;
+    t->display[0] = 0;
+    if (layout == LAYOUT_HALVES || layout == LAYOUT_HALVES_LAST) {
+        t->num = 2;
+        t->w[0] = c->width/2;
+        t->x0[1] = c->width/2;
+        t->w[1] = c->width - c->width/2;
+        t->display[0] = layout == LAYOUT_HALVES ? 0 : num_ranks - 1;
+        t->display[1] = layout == LAYOUT_HALVES ? 1 : num_ranks - 2;
+    } else if (layout == LAYOUT_THIRDS) {
+        int k;
+        t->num = 3;
+        for (k = 0; k < 3; k++) {
+            t->x0[k] = k*c->width/3;
+            t->w[k] = (k + 1)*c->width/3 - t->x0[k];
+        }
+        t->display[0] = num_ranks - 1;
+        t->display[1] = 0;
+        t->display[2] = 1;
+    }
+}
+
+/* Whole image for the other layouts; left of the third column for
+ * THIRDS (the fragments right of it belong to nobody's viewport). */
+static int drawn_width(const scene_case *c)
+{
+    return c->layout == LAYOUT_THIRDS ? 2*c->width/3 : c->width;
+}
 
 typedef struct {
     int n;
@@ -101,14 +163,21 @@ static void make_scene(const scene_case *c, pixel *px, int num_ranks)
 
 static void viewport_of(const scene_case *c, int rank, int vp[4])
 {
+    const int w = drawn_width(c);
     th_rng rng;
-    vp[0] = 0; vp[1] = 0; vp[2] = c->width; vp[3] = c->height;
+    vp[0] = 0; vp[1] = 0; vp[2] = w; vp[3] = c->height;
     if (!c->use_viewports) return;
     th_rng_seed(&rng, c->seed*31ull + (unsigned long long)rank);
-    vp[0] = th_rng_range(&rng, 0, c->width/2);
+    vp[0] = th_rng_range(&rng, 0, w/2);
     vp[1] = th_rng_range(&rng, 0, c->height/2);
-    vp[2] = th_rng_range(&rng, 1, c->width - vp[0]);
+    vp[2] = th_rng_range(&rng, 1, w - vp[0]);
     vp[3] = th_rng_range(&rng, 1, c->height - vp[1]);
+}
+
+/* Whether a rank passes a valid viewport (garbage lies outside it). */
+static int has_viewport(const scene_case *c)
+{
+    return c->use_viewports || c->layout == LAYOUT_THIRDS;
 }
 
 static int inside(const int vp[4], int x, int y)
@@ -141,7 +210,7 @@ static int make_buffers(const scene_case *c, const pixel *px, int rank,
         for (k = 0; k < px[p].n; k++) mine += px[p].f[k].rank == rank;
         if (mine > layers) layers = mine;
     }
-    if (c->use_viewports && layers < 1) layers = 1;   /* room for garbage */
+    if (has_viewport(c) && layers < 1) layers = 1;   /* room for garbage */
     *color = NULL;
     *depth = NULL;
     if (layers == 0) return 0;
@@ -261,8 +330,11 @@ static void float_model(IceTEnum format, unsigned char *cols, float *deps,
     }
 }
 
-static void check_image(const scene_case *c, const pixel *px, IceTImage img,
-                        const float bg[4], int x0, int tile_w)
+/* Checks pixels first .. first + count - 1 of a tile of width tile_w
+ * whose first column is x0. */
+static void check_pixels(const scene_case *c, const pixel *px, IceTImage img,
+                         const float bg[4], int x0, int tile_w, int first,
+                         int count)
 {
     const size_t cb = ref_color_bytes(c->color_format);
     const unsigned char *got = icetImageGetColorConstVoid(img, NULL);
@@ -272,7 +344,7 @@ static void check_image(const scene_case *c, const pixel *px, IceTImage img,
     double worst = 0.0;
     for (ch = 0; ch < 4; ch++) bgd[ch] = bg[ch];
     if (!TH_CHECK(got != NULL && gd != NULL, "no colour or depth")) return;
-    for (p = 0; p < tile_w*c->height; p++) {
+    for (p = first; p < first + count; p++) {
         unsigned char cols[MAX_FRAGS*16], model[16];
         float deps[MAX_FRAGS], front = 1.0f;
         double exact[4];
@@ -305,6 +377,80 @@ static void check_image(const scene_case *c, const pixel *px, IceTImage img,
              bad_bits);
 }
 
+static void check_image(const scene_case *c, const pixel *px, IceTImage img,
+                        const float bg[4], int x0, int tile_w)
+{
+    check_pixels(c, px, img, bg, x0, tile_w, 0, tile_w*c->height);
+}
+
+static const IceTEnum strategies[] = {
+    ICET_STRATEGY_SEQUENTIAL, ICET_STRATEGY_DIRECT, ICET_STRATEGY_SPLIT,
+    ICET_STRATEGY_REDUCE, ICET_STRATEGY_VTREE,
+};
+#define NUM_STRATEGIES (int)(sizeof(strategies)/sizeof(strategies[0]))
+
+/* The single-image strategies a multi-tile strategy is run with: all for
+ * SEQUENTIAL; for REDUCE one per case, in turn by seed (the cases cover
+ * all six); none that matters for the others. */
+static int si_count(IceTEnum strategy)
+{
+    return strategy == ICET_STRATEGY_SEQUENTIAL ? NUM_SI : 1;
+}
+
+static IceTEnum si_of(const scene_case *c, IceTEnum strategy, int s)
+{
+    if (strategy == ICET_STRATEGY_REDUCE) {
+        return si_strategies[c->seed % (unsigned long long)NUM_SI];
+    }
+    return si_strategies[s];
+}
+
+/* Sets the tiles of layout t and, if asked, a rotated composite order
+ * (which must change nothing). */
+static void set_frame(const scene_case *c, const tile_layout *t, int n)
+{
+    int k;
+    icetResetTiles();
+    for (k = 0; k < t->num; k++) {
+        icetAddTile(t->x0[k], 0, t->w[k], c->height, t->display[k]);
+    }
+    if (c->options & OPT_ORDERED) {
+        IceTInt order[8];
+        for (k = 0; k < n && k < 8; k++) order[k] = (k + n/2 + 1) % n;
+        icetCompositeOrder(order);
+        icetEnable(ICET_ORDERED_COMPOSITE);
+    } else {
+        icetDisable(ICET_ORDERED_COMPOSITE);
+    }
+}
+
+/* Without collecting (one tile): the pixels this rank keeps are right,
+ * and together the ranks keep every pixel. */
+static void check_kept(const scene_case *c, const pixel *px, IceTImage image,
+                       const float bg[4])
+{
+    IceTInt tile = -1, offset = 0, num = 0, total = 0;
+    IceTInt *all = malloc(sizeof(IceTInt)*(size_t)th_size());
+    int r;
+    if (!TH_CHECK(all != NULL, "out of memory")) return;
+    icetGetIntegerv(ICET_VALID_PIXELS_TILE, &tile);
+    icetGetIntegerv(ICET_VALID_PIXELS_OFFSET, &offset);
+    icetGetIntegerv(ICET_VALID_PIXELS_NUM, &num);
+    if (tile != 0) num = 0;
+    if (num > 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+        TH_CHECK(offset >= 0 && offset + num <= c->width*c->height,
+                 "kept %d pixels at %d", (int)num, (int)offset);
+        check_pixels(c, px, image, bg, 0, c->width, offset, num);
+    }
+    icetCommAllgather(&num, 1, ICET_INT, all);
+    for (r = 0; r < th_size(); r++) total += all[r];
+    TH_CHECK(total >= c->width*c->height, "ranks keep %d of %d pixels",
+             (int)total, c->width*c->height);
+    free(all);
+}
+
+/* first_bytes: the displayed tile's colour of the first run, which every
+ * other strategy must reproduce bit for bit. */
 static void run_case(const scene_case *c, unsigned char **first_bytes)
 {
     const int rank = th_rank(), n = th_size();
@@ -312,12 +458,15 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
     pixel *px = malloc(sizeof(pixel)*(size_t)(c->width*c->height));
     unsigned char *color = NULL;
     float *depth = NULL;
-    int layers, vp[4], s;
+    int layers, vp[4], s, m, mine = -1, k;
+    tile_layout t;
     float bg[4];
     if (!TH_CHECK(px != NULL, "out of memory")) return;
     make_scene(c, px, n);
     layers = make_buffers(c, px, rank, &color, &depth);
     viewport_of(c, rank, vp);
+    layout_of(c, n, &t);
+    for (k = 0; k < t.num; k++) if (t.display[k] == rank) mine = k;
     for (s = 0; s < 4; s++) bg[s] = c->colored_bg ? bg_colored[s] : 0.0f;
     TH_MODE(BLEND);
     icetSetColorFormat(c->color_format);
@@ -326,43 +475,40 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
     icetDisable(ICET_COMPOSITE_ONE_BUFFER);
     if (c->interlace) icetEnable(ICET_INTERLACE_IMAGES);
     else icetDisable(ICET_INTERLACE_IMAGES);
-    icetResetTiles();
-    if (c->two_tiles && n > 1) {
-        icetAddTile(0, 0, c->width/2, c->height, 0);
-        icetAddTile(c->width/2, 0, c->width - c->width/2, c->height, 1);
-    } else {
-        icetAddTile(0, 0, c->width, c->height, 0);
-    }
-    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-    for (s = 0; s < NUM_SI; s++) {
+    set_frame(c, &t, n);
+    if (c->options & OPT_NO_COLLECT) icetDisable(ICET_COLLECT_IMAGES);
+    for (m = 0; m < NUM_STRATEGIES; m++) {
+      icetStrategy(strategies[m]);
+      for (s = 0; s < si_count(strategies[m]); s++) {
         IceTImage image;
-        icetSingleImageStrategy(si_strategies[s]);
-        th_config("layered %s %dx%d %s bg %s%s%s%s, seed %llu",
-                  icetGetSingleImageStrategyName(), c->width, c->height,
+        icetSingleImageStrategy(si_of(c, strategies[m], s));
+        th_config("layered %s/%s %dx%d %s bg %s%s%s, %d tile(s)%s%s, seed"
+                  " %llu",
+                  icetGetStrategyName(), icetGetSingleImageStrategyName(),
+                  c->width, c->height,
                   c->color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
                       ? "ubyte" : "float",
                   c->colored_bg ? "coloured" : "zero",
                   c->use_viewports ? ", viewports" : "",
-                  c->interlace ? ", interlaced" : "",
-                  c->two_tiles ? ", two tiles" : "", c->seed);
+                  c->interlace ? ", interlaced" : "", t.num,
+                  c->options & OPT_ORDERED ? ", ordered" : "",
+                  c->options & OPT_NO_COLLECT ? ", not collected" : "",
+                  c->seed);
         image = icetCompositeLayeredImage(color, depth, layers,
-                                          c->use_viewports ? vp : NULL,
+                                          has_viewport(c) ? vp : NULL,
                                           NULL, NULL, bg);
         TH_CHECK_NO_ICET_ERROR();
-        if (rank != 0 && !(c->two_tiles && n > 1 && rank == 1)) {
+        if (c->options & OPT_NO_COLLECT) {
+            check_kept(c, px, image, bg);
+        } else if (mine < 0) {
             TH_CHECK(icetImageIsNull(image), "non-display rank got an image");
         } else if (TH_CHECK(!icetImageIsNull(image), "no image")) {
             const unsigned char *bytes = icetImageGetColorConstVoid(image,
                                                                     NULL);
-            const int halves = c->two_tiles && n > 1;
-            const int x0 = halves && rank == 1 ? c->width/2 : 0;
-            const int tile_w = !halves ? c->width
-                             : (rank == 0 ? c->width/2
-                                          : c->width - c->width/2);
-            size_t size = cb*(size_t)(tile_w*c->height);
-            TH_CHECK_INT(icetImageGetWidth(image), tile_w);
-            check_image(c, px, image, bg, x0, tile_w);
-            /* Bit for bit the same for every single-image strategy. */
+            size_t size = cb*(size_t)(t.w[mine]*c->height);
+            TH_CHECK_INT(icetImageGetWidth(image), t.w[mine]);
+            check_image(c, px, image, bg, t.x0[mine], t.w[mine]);
+            /* Bit for bit the same for every strategy. */
             if (*first_bytes == NULL) {
                 *first_bytes = malloc(size);
                 if (*first_bytes) memcpy(*first_bytes, bytes, size);
@@ -372,7 +518,10 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
             }
         }
         th_config_end();
+      }
     }
+    icetDisable(ICET_ORDERED_COMPOSITE);
+    icetEnable(ICET_COLLECT_IMAGES);
     free(color);
     free(depth);
     free(px);
@@ -451,18 +600,24 @@ static void errors(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     TH_CHECK(icetImageIsNull(image), "an image despite the error");
 
-    /* 200 on each rank: one pixel collects more than 255 (n >= 2). */
-    image = icetCompositeLayeredImage(color, depth, 200, NULL, NULL, NULL,
-                                      zero);
-    TH_CHECK_ICET_ERROR(n >= 2 ? ICET_INVALID_VALUE : ICET_NO_ERROR);
-    if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
-        /* The front-most 255 (or 200) fragments of alpha .001 survive:
-         * alpha = 1 - .999^k. */
-        const int k = n >= 2 ? 255 : 200;
-        const double want = 1.0 - pow(0.999, k);
-        TH_CHECK(fabs(icetImageGetColorcf(image)[3] - want) < 1e-5,
-                 "alpha %g, want %g", icetImageGetColorcf(image)[3], want);
+    /* 200 on each rank: one pixel collects more than 255 (n >= 2), on
+     * whichever ranks merge; every strategy completes and tells all. */
+    for (l = 0; l < NUM_STRATEGIES; l++) {
+        icetStrategy(strategies[l]);
+        image = icetCompositeLayeredImage(color, depth, 200, NULL, NULL, NULL,
+                                          zero);
+        TH_CHECK_ICET_ERROR(n >= 2 ? ICET_INVALID_VALUE : ICET_NO_ERROR);
+        if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+            /* The front-most 255 (or 200) fragments of alpha .001
+             * survive: alpha = 1 - .999^k. */
+            const int k = n >= 2 ? 255 : 200;
+            const double want = 1.0 - pow(0.999, k);
+            TH_CHECK(fabs(icetImageGetColorcf(image)[3] - want) < 1e-5,
+                     "%s: alpha %g, want %g", icetGetStrategyName(),
+                     icetImageGetColorcf(image)[3], want);
+        }
     }
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
 
     /* NaN in an active fragment: that rank sees the error. */
     depth[0] = rank == 0 ? NAN : 0.0f;
@@ -504,7 +659,7 @@ static IceTInt draw_layered(const IceTDouble *projection,
 static void draw_frame_case(void)
 {
     static const scene_case c = {
-        ICET_IMAGE_COLOR_RGBA_UBYTE, 6, 5, -1, 0, 1, 0, 0, 21
+        ICET_IMAGE_COLOR_RGBA_UBYTE, 6, 5, -1, 0, 1, 0, LAYOUT_ONE, 21, 0
     };
     const int rank = th_rank();
     pixel *px = malloc(sizeof(pixel)*(size_t)(c.width*c.height));
@@ -553,6 +708,115 @@ static void draw_frame_case(void)
     free(color);
     free(depth);
     free(px);
+}
+
+/* icetDrawFrame with the layered callback over two tiles displayed by the
+ * last ranks, with culling: rank r draws r % 3 layers (rank 0 none), the
+ * same at every pixel, inside bounds over a quarter of the display (even
+ * ranks left, odd ranks right), so each rank contributes to one tile.
+ * Every strategy gives SEQUENTIAL's bits, with or without
+ * ICET_RENDER_EMPTY_IMAGES, and the callback runs once per contained tile
+ * (once per tile with ICET_RENDER_EMPTY_IMAGES). */
+static void draw_tiles_case(void)
+{
+    static const scene_case c = {
+        ICET_IMAGE_COLOR_RGBA_UBYTE, 8, 4, -1, 0, 1, 0, LAYOUT_HALVES_LAST,
+        41, 0
+    };
+    static const IceTDouble identity[16] = {
+        1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1
+    };
+    const int rank = th_rank(), n = th_size();
+    const int layers = rank % 3;
+    const size_t pixels = (size_t)(c.width*c.height);
+    unsigned char *color = malloc(4*pixels*2 + 1);
+    float *depth = malloc(sizeof(float)*pixels*2 + 1);
+    unsigned char *first = NULL;
+    int mine = -1, k, m, empty, l;
+    size_t p;
+    tile_layout t;
+    if (!TH_CHECK(color != NULL && depth != NULL, "out of memory")) {
+        free(color);
+        free(depth);
+        return;
+    }
+    for (p = 0; p < pixels; p++) {
+        for (l = 0; l < layers; l++) {
+            unsigned char *f = color + 4*(p*(size_t)layers + (size_t)l);
+            f[3] = (unsigned char)(90 + 40*l);
+            f[0] = (unsigned char)((rank*37 + l*11) % (f[3] + 1));
+            f[1] = (unsigned char)(f[3]/2);
+            f[2] = (unsigned char)((rank*13) % (f[3] + 1));
+            depth[p*(size_t)layers + (size_t)l] =
+                (float)(l*n + rank + 1)/(float)(2*n + 2);
+        }
+    }
+    layout_of(&c, n, &t);
+    for (k = 0; k < t.num; k++) if (t.display[k] == rank) mine = k;
+    TH_MODE(BLEND);
+    icetSetColorFormat(c.color_format);
+    TH_DEPTH(FLOAT);
+    icetDisable(ICET_COMPOSITE_ONE_BUFFER);
+    icetDisable(ICET_FLOATING_VIEWPORT);
+    TH_SINGLE_IMAGE(AUTOMATIC);
+    set_frame(&c, &t, n);
+    if (rank % 2 == 0) icetBoundingBoxd(-0.9, -0.6, -0.9, 0.9, -0.5, 0.5);
+    else icetBoundingBoxd(0.6, 0.9, -0.9, 0.9, -0.5, 0.5);
+    draw_color = color;
+    draw_depth = depth;
+    draw_layers = layers;
+    icetLayeredDrawCallback(draw_layered);
+    for (empty = 0; empty < 2; empty++) {
+        if (empty) icetEnable(ICET_RENDER_EMPTY_IMAGES);
+        else icetDisable(ICET_RENDER_EMPTY_IMAGES);
+        for (m = 0; m < NUM_STRATEGIES; m++) {
+            IceTImage image;
+            icetStrategy(strategies[m]);
+            th_config("layered icetDrawFrame %s, %d tile(s), culled%s",
+                      icetGetStrategyName(), t.num,
+                      empty ? ", ICET_RENDER_EMPTY_IMAGES" : "");
+            draw_calls = 0;
+            image = icetDrawFrame(identity, identity, bg_colored);
+            TH_CHECK_NO_ICET_ERROR();
+            TH_CHECK(draw_calls == (empty ? t.num : 1),
+                     "callback called %d times", draw_calls);
+            if (mine < 0) {
+                TH_CHECK(icetImageIsNull(image), "non-display rank got an"
+                         " image");
+            } else if (TH_CHECK(!icetImageIsNull(image), "no image")) {
+                const unsigned char *got = icetImageGetColorcub(image);
+                const size_t size = 4*(size_t)(t.w[mine]*c.height);
+                TH_CHECK_INT(icetImageGetWidth(image), t.w[mine]);
+                if (first == NULL) {
+                    /* SEQUENTIAL's, without empty images: the bounds of
+                     * a rank with layers show (odd rank 1 on the right
+                     * from 2 ranks, even rank 2 on the left from 3). */
+                    first = malloc(size);
+                    if (first != NULL) memcpy(first, got, size);
+                    if (t.num == 2 && n >= (mine == 1 ? 2 : 3)) {
+                        size_t i, differ = 0;
+                        for (i = 0; i < size; i += 4) {
+                            differ += memcmp(got + i, got, 4) != 0;
+                        }
+                        TH_CHECK(differ > 0, "tile shows nothing but one"
+                                 " colour");
+                    }
+                } else {
+                    TH_CHECK(memcmp(first, got, size) == 0,
+                             "bits differ from SEQUENTIAL's");
+                }
+            }
+            th_config_end();
+        }
+    }
+    icetDisable(ICET_RENDER_EMPTY_IMAGES);
+    icetEnable(ICET_FLOATING_VIEWPORT);
+    icetBoundingVertices(3, ICET_DOUBLE, 0, 0, NULL);
+    icetLayeredDrawCallback(NULL);
+    icetDisable(ICET_ORDERED_COMPOSITE);
+    free(first);
+    free(color);
+    free(depth);
 }
 
 /* One pixel with n fragments on rank 0 (others hold none); returns the
@@ -652,7 +916,9 @@ static void z_buffer_mode(void)
     float color[2][4], depth[2];
     const float zero[4] = { 0, 0, 0, 0 };
     IceTImage image;
-    th_config("layered in Z_BUFFER mode: front-most fragments by depth");
+    int m;
+    th_config("layered in Z_BUFFER mode: front-most fragments by depth,"
+              " every strategy");
     /* Rank r: fragments at (r+1)/(n+2) and then nearer-looking garbage
      * that is behind its first (never taken). */
     color[0][0] = (float)(rank + 1)/16.0f; color[0][1] = 0.0f;
@@ -667,19 +933,73 @@ static void z_buffer_mode(void)
     icetEnable(ICET_COMPOSITE_ONE_BUFFER);
     icetResetTiles();
     icetAddTile(0, 0, 1, 1, 0);
-    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
     TH_SINGLE_IMAGE(AUTOMATIC);
-    image = icetCompositeLayeredImage(color, depth, 2, NULL, NULL, NULL,
-                                      zero);
-    TH_CHECK_NO_ICET_ERROR();
-    if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
-        /* The last rank is nearest. */
-        TH_CHECK(icetImageGetColorcf(image)[0] == (float)n/16.0f,
-                 "red %g, want %g", icetImageGetColorcf(image)[0],
-                 (float)n/16.0f);
-        TH_CHECK_INT(icetImageGetDepthFormat(image), ICET_IMAGE_DEPTH_NONE);
+    for (m = 0; m < NUM_STRATEGIES; m++) {
+        icetStrategy(strategies[m]);
+        image = icetCompositeLayeredImage(color, depth, 2, NULL, NULL, NULL,
+                                          zero);
+        TH_CHECK_NO_ICET_ERROR();
+        if (rank == 0 && TH_CHECK(!icetImageIsNull(image), "no image")) {
+            /* The last rank is nearest. */
+            TH_CHECK(icetImageGetColorcf(image)[0] == (float)n/16.0f,
+                     "%s: red %g, want %g", icetGetStrategyName(),
+                     icetImageGetColorcf(image)[0], (float)n/16.0f);
+            TH_CHECK_INT(icetImageGetDepthFormat(image),
+                         ICET_IMAGE_DEPTH_NONE);
+        }
     }
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
     TH_MODE(BLEND);
+    th_config_end();
+}
+
+/* Non-blocking sized messages (what DIRECT and SPLIT post layered images
+ * with), sent to this rank itself: the requests posted are the count
+ * announced, hand-computed for both protocols (probe: one message below
+ * a chunk, else an empty announcement, the size and the chunks; size
+ * first: the size and the chunks), and the bytes arrive whole.  Megabytes
+ * a rank: run at one and two ranks only. */
+static void sized_isend_case(int probing)
+{
+    const IceTSizeType chunk = ICET_COMM_SIZED_CHUNK;
+    const IceTSizeType sizes[6] = {
+        0, 1, chunk - 1, chunk, chunk + 1, 2*chunk + 5
+    };
+    const int with_probe[6] = { 2, 1, 1, 3, 4, 5 };
+    const int size_first[6] = { 1, 2, 2, 2, 3, 4 };
+    const int rank = th_rank();
+    unsigned char *bytes;
+    int i;
+    if (th_size() > 2) return;
+    bytes = malloc((size_t)(2*chunk + 5));
+    th_config("layered sized non-blocking sends (%s)",
+              probing ? "probe" : "size first");
+    if (!TH_CHECK(bytes != NULL, "out of memory")) {
+        th_config_end();
+        return;
+    }
+    for (i = 0; i < 2*chunk + 5; i++) bytes[i] = (unsigned char)(i*7 + 3);
+    for (i = 0; i < 6; i++) {
+        IceTCommRequest requests[ICET_COMM_SIZED_MAX_REQUESTS];
+        const int want = probing ? with_probe[i] : size_first[i];
+        IceTInt header = -1;
+        IceTSizeType got = -1;
+        const unsigned char *in;
+        int posted;
+        TH_CHECK_INT(icetCommIsendSizedCount(sizes[i]), want);
+        posted = icetCommIsendSized(bytes, sizes[i], rank, 0x7700 + i,
+                                    &header, requests);
+        TH_CHECK_INT(posted, want);
+        in = icetCommRecvSized(ICET_STRATEGY_BUFFER_0, rank, 0x7700 + i,
+                               sizes[i], &got);
+        icetCommWaitall(posted, requests);
+        TH_CHECK_INT(got, sizes[i]);
+        TH_CHECK(in != NULL && (sizes[i] == 0
+                                || memcmp(in, bytes, (size_t)sizes[i]) == 0),
+                 "%d bytes arrived changed", (int)sizes[i]);
+    }
+    TH_CHECK_NO_ICET_ERROR();
+    free(bytes);
     th_config_end();
 }
 
@@ -688,7 +1008,8 @@ static void z_buffer_mode(void)
 static void upstream_case(IceTContext main_context)
 {
     static const scene_case c = {
-        ICET_IMAGE_COLOR_RGBA_FLOAT, 6, 4, -1, 0, 1, 1, 0, 31
+        ICET_IMAGE_COLOR_RGBA_FLOAT, 6, 4, -1, 0, 1, 1, LAYOUT_HALVES_LAST,
+        31, 0
     };
     unsigned char *first = NULL;
     MPI_Comm dup;
@@ -699,6 +1020,7 @@ static void upstream_case(IceTContext main_context)
     context = icetCreateContext(upstream);
     run_case(&c, &first);
     free(first);
+    sized_isend_case(0);
     icetDestroyContext(context);
     upstream->Destroy(upstream);
     icetSetContext(main_context);
@@ -708,12 +1030,20 @@ int t_layered_frame(void)
 {
     IceTContext context = icetCreateContext(th_comm());
     static const scene_case cases[] = {
-        { ICET_IMAGE_COLOR_RGBA_FLOAT, 7, 5, -1, 0, 0, 0, 0, 11 },
-        { ICET_IMAGE_COLOR_RGBA_UBYTE, 7, 5, -1, 0, 1, 1, 0, 12 },
-        { ICET_IMAGE_COLOR_RGBA_FLOAT, 9, 4, 1, 1, 1, 0, 0, 13 },
-        { ICET_IMAGE_COLOR_RGBA_UBYTE, 5, 3, 0, 1, 0, 1, 0, 14 },
-        { ICET_IMAGE_COLOR_RGBA_FLOAT, 11, 6, -1, 1, 1, 1, 1, 15 },
-        { ICET_IMAGE_COLOR_RGBA_UBYTE, 8, 3, 1, 0, 0, 0, 1, 16 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 7, 5, -1, 0, 0, 0, LAYOUT_ONE, 11, 0 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 7, 5, -1, 0, 1, 1, LAYOUT_HALVES_LAST,
+          12, 0 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 9, 4, 1, 1, 1, 0, LAYOUT_THIRDS, 13, 0 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 5, 3, 0, 1, 0, 1, LAYOUT_ONE, 14,
+          OPT_ORDERED },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 11, 6, -1, 1, 1, 1, LAYOUT_HALVES, 15,
+          OPT_ORDERED },
+        /* Rank 1 has no layers (NULL buffers). */
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 8, 3, 1, 0, 0, 0, LAYOUT_HALVES, 16, 0 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 10, 4, 0, 0, 1, 0, LAYOUT_THIRDS, 17,
+          0 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 9, 5, 2, 1, 1, 1, LAYOUT_ONE, 18,
+          OPT_NO_COLLECT },
     };
     size_t i;
     for (i = 0; i < sizeof(cases)/sizeof(cases[0]); i++) {
@@ -721,9 +1051,11 @@ int t_layered_frame(void)
         run_case(&cases[i], &first);
         free(first);
     }
+    sized_isend_case(1);
     upstream_case(context);
     known_values();
     draw_frame_case();
+    draw_tiles_case();
     hard_cases();
     z_buffer_mode();
     errors();

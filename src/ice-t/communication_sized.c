@@ -11,12 +11,9 @@
 #include <IceTDevDiagnostics.h>
 #include <IceTDevState.h>
 
-#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-/* Pieces of the largest message: announcement, header and the chunks. */
-#define MAX_PIECES ((int)(INT_MAX / ICET_COMM_SIZED_CHUNK) + 3)
 
 typedef struct {
     IceTCommunicator comm;
@@ -191,6 +188,35 @@ void icetCommSendSized(const void *buf, IceTSizeType num_bytes, int dest,
     send_sized(comm, buf, num_bytes, dest, tag, &header, NULL);
 }
 
+int icetCommIsendSizedCount(IceTSizeType num_bytes)
+{
+    IceTCommunicator comm = icetGetCommunicator(); /* may be NULL */
+    IceTSizeType chunks;
+    int pieces = 1;  /* the size header */
+    if (num_bytes < 0) return 0;
+    chunks = num_bytes/ICET_COMM_SIZED_CHUNK
+           + (num_bytes % ICET_COMM_SIZED_CHUNK != 0 ? 1 : 0);
+    if (comm != ICET_COMM_NULL && icetCommFindProbe(comm) != NULL) {
+        if (num_bytes > 0 && num_bytes < ICET_COMM_SIZED_CHUNK) return 1;
+        pieces = 2;  /* the announcement too */
+    }
+    return pieces + (int)chunks;
+}
+
+int icetCommIsendSized(const void *buf, IceTSizeType num_bytes, int dest,
+                       int tag, IceTInt *header, IceTCommRequest *requests)
+{
+    IceTCommunicator comm = sized_comm(__func__);
+    if (comm == ICET_COMM_NULL) return 0;
+    if (header == NULL || requests == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: no room for the header or"
+                       " the requests", __func__);
+        return 0;
+    }
+    if (!check_send_args(buf, num_bytes, dest, tag, __func__)) return 0;
+    return send_sized(comm, buf, num_bytes, dest, tag, header, requests);
+}
+
 static void refuse(IceTSizeType size, IceTSizeType max_bytes, int src,
                    const char *fn)
 {
@@ -290,7 +316,7 @@ void *icetCommSendrecvSized(const void *sendbuf, IceTSizeType send_bytes,
                             IceTSizeType *recv_bytes)
 {
     IceTCommunicator comm = sized_comm(__func__);
-    IceTCommRequest requests[MAX_PIECES];
+    IceTCommRequest requests[ICET_COMM_SIZED_MAX_REQUESTS];
     IceTInt header;
     IceTSizeType ignored;
     int num_requests;

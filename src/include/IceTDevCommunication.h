@@ -155,6 +155,22 @@ ICET_EXPORT void icetCommSendSized(const void *buf,
                                    IceTSizeType num_bytes,
                                    int dest,
                                    int tag);
+/* As icetCommSendSized, but every piece is posted as a non-blocking send:
+ * stores the requests in requests (room for icetCommIsendSizedCount of
+ * them) and returns their number, 0 after an error.  buf and *header must
+ * stay untouched until the requests are waited on. */
+ICET_EXPORT int icetCommIsendSized(const void *buf,
+                                   IceTSizeType num_bytes,
+                                   int dest,
+                                   int tag,
+                                   IceTInt *header,
+                                   IceTCommRequest *requests);
+/* Requests icetCommIsendSized posts for num_bytes on the current
+ * communicator: at most ICET_COMM_SIZED_MAX_REQUESTS (an announcement,
+ * the size header and the chunks of the largest message). */
+ICET_EXPORT int icetCommIsendSizedCount(IceTSizeType num_bytes);
+#define ICET_COMM_SIZED_MAX_REQUESTS \
+    ((int)(0x7FFFFFFF/ICET_COMM_SIZED_CHUNK) + 3)
 /* Receives a message sent with icetCommSendSized into state buffer
  * buf_pname, grown to fit (at least 1 byte, so an empty message gives a
  * non-NULL pointer).  A message larger than max_bytes raises

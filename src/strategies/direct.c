@@ -9,7 +9,9 @@
  * rank blocks in its receives (see tile_exchange.h), so ranks that are
  * both senders and display ranks cannot deadlock.  The image is always
  * on the display rank, so ICET_COLLECT_IMAGES changes nothing here;
- * other ranks get the null image.
+ * other ranks get the null image.  Layered images (doc/layered.md) take
+ * the same path: they are kept in a store that grows, travel as sized
+ * messages and are merged by the same chain.
  */
 
 #include <IceT.h>
@@ -33,21 +35,26 @@
 #define DIRECT_CHAIN_BUF_A  ICET_STRATEGY_BUFFER_5
 #define DIRECT_CHAIN_BUF_B  ICET_STRATEGY_BUFFER_6
 #define DIRECT_ORDER_BUF    ICET_STRATEGY_BUFFER_7
+#define DIRECT_STORE_BUF_B  ICET_STRATEGY_BUFFER_8
+#define DIRECT_INDEX_BUF    ICET_STRATEGY_BUFFER_9
 
 typedef struct {
     IceTInt num_tiles, num_proc, rank;
     const IceTInt *viewports;      /* x, y, w, h per tile */
     const IceTInt *display_nodes;
     const IceTBoolean *masks;      /* row per rank */
+    IceTBoolean layered;           /* the frame's images are layered */
 } direct_frame;
 
-/* Bytes of the slab that holds this rank's images until they are sent:
- * the bound of each contained tile, 8-byte aligned.  -1 on overflow. */
+/* Bytes of the store of a classic frame: the bound of each contained
+ * tile, 8-byte aligned, so it never grows.  0 for a layered frame (which
+ * has no bound: the store grows), -1 on overflow. */
 static IceTSizeType slab_size(const direct_frame *f)
 {
     const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
     IceTInt64 total = 0;
     IceTInt tile;
+    if (f->layered) return 0;
     for (tile = 0; tile < f->num_tiles; tile++) {
         IceTSizeType bound;
         if (!mine[tile]) continue;
@@ -60,37 +67,26 @@ static IceTSizeType slab_size(const direct_frame *f)
     return (IceTSizeType)total;
 }
 
-/* Compresses this rank's image of every contained tile and posts its
- * send; returns the number of requests posted and, in *own, the image of
- * the tile this rank displays (if it contributes to it). */
-static IceTInt post_sends(const direct_frame *f, IceTCommRequest *requests,
-                          IceTSparseImage *own)
+/* Compresses this rank's image of every contained tile into the store
+ * (entry = tile); an entry left empty is sent as a placeholder. */
+static void store_images(const direct_frame *f, IceTTileStore *store)
 {
     const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
     IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
     IceTSizeType size = slab_size(f);
-    IceTByte *slab = NULL;
-    IceTSizeType used = 0;
-    IceTInt num_requests = 0;
+    IceTBoolean ok = ICET_FALSE;
     IceTInt tile;
 
-    *own = icetSparseImageNull();
     if (size < 0) {
         icetRaiseError(ICET_OUT_OF_MEMORY,
                        "The images of this rank's tiles do not fit a"
                        " buffer.");
-    } else if (size > 0) {
-        slab = icetGetStateBuffer(DIRECT_SEND_BUF, size);
+    } else {
+        ok = icetTileStoreInit(store, DIRECT_SEND_BUF, DIRECT_STORE_BUF_B,
+                               DIRECT_INDEX_BUF, f->num_tiles, size);
     }
     for (tile = 0; tile < f->num_tiles; tile++) {
-        const IceTInt width = f->viewports[4*tile + 2];
-        const IceTInt height = f->viewports[4*tile + 3];
-        const IceTInt display = f->display_nodes[tile];
         IceTSparseImage image;
-        IceTSparseImage copy = icetSparseImageNull();
-        IceTVoid *bytes = NULL;
-        IceTSizeType num_bytes = 0;
-
         if (!mine[tile]) {
             /* Only for the callback's sake: nothing is sent. */
             if (render_empty) icetGetCompressedTileImage(tile);
@@ -98,24 +94,49 @@ static IceTInt post_sends(const direct_frame *f, IceTCommRequest *requests,
         }
         image = icetGetCompressedTileImage(tile);
         if (icetSparseImageIsNull(image)) {
-            image = icetStrategyClearedImage(width, height);
+            image = icetTileClearedImage(f->viewports[4*tile + 2],
+                                         f->viewports[4*tile + 3],
+                                         f->layered);
         }
-        icetSparseImagePackageForSend(image, &bytes, &num_bytes);
-        if (slab != NULL && bytes != NULL && num_bytes > 0
-            && num_bytes <= size - used) {
-            memcpy(slab + used, bytes, (size_t)num_bytes);
-            copy = icetSparseImageUnpackageFromReceive(slab + used);
-            used += (num_bytes + 7) & ~(IceTSizeType)7;
-        }
-        if (display == f->rank) {
+        if (ok) icetTileStorePut(store, tile, image);
+    }
+    if (!ok) store->num_entries = 0;   /* every entry empty */
+}
+
+/* Posts the send of every stored image but the one of the tile this rank
+ * displays, which it returns in *own (if it contributes to it). */
+static void post_sends(const direct_frame *f, const IceTTileStore *store,
+                       IceTTileSends *sends, IceTSparseImage *own)
+{
+    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    IceTInt num_messages = 0, num_requests = 0;
+    IceTInt tile;
+
+    *own = icetSparseImageNull();
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        if (!mine[tile] || f->display_nodes[tile] == f->rank) continue;
+        num_messages++;
+        num_requests += icetTileSendCount(icetTileStoreGet(store, tile),
+                                          f->layered);
+    }
+    if (!icetTileSendsInit(sends, DIRECT_REQUEST_BUF, num_messages,
+                           num_requests)) {
+        return;
+    }
+    for (tile = 0; tile < f->num_tiles; tile++) {
+        IceTSparseImage copy;
+        if (!mine[tile]) continue;
+        copy = icetTileStoreGet(store, tile);
+        if (f->display_nodes[tile] == f->rank) {
             *own = icetSparseImageIsNull(copy)
-                 ? icetStrategyClearedImage(width, height) : copy;
+                 ? icetTileClearedImage(f->viewports[4*tile + 2],
+                                        f->viewports[4*tile + 3], f->layered)
+                 : copy;
         } else {
-            requests[num_requests++] =
-                icetTileSendOrPlaceholder(copy, display, ICET_DIRECT_TAG);
+            icetTileSendImage(sends, copy, f->layered,
+                              f->display_nodes[tile], ICET_DIRECT_TAG);
         }
     }
-    return num_requests;
 }
 
 /* The composite of every contributor's image of tile, front to back. */
@@ -130,7 +151,7 @@ static IceTSparseImage composite_tile(const direct_frame *f, IceTInt tile,
     IceTInt received = 0, count = 0;
     IceTInt i;
 
-    if (order == NULL) return icetStrategyClearedImage(width, height);
+    if (order == NULL) return icetTileClearedImage(width, height, f->layered);
     for (i = 0; i < f->num_proc; i++) {
         const IceTInt from = order[i];
         IceTSparseImage image;
@@ -145,7 +166,8 @@ static IceTSparseImage composite_tile(const direct_frame *f, IceTInt tile,
              * buffers taken in turn suffice. */
             image = icetTileRecvImage(received % 2 ? DIRECT_RECV_BUF_B
                                                    : DIRECT_RECV_BUF_A,
-                                      width, height, from, ICET_DIRECT_TAG);
+                                      width, height, f->layered, from,
+                                      ICET_DIRECT_TAG);
             received++;
         }
         if (icetSparseImageIsNull(image)) continue;  /* out of memory */
@@ -156,16 +178,17 @@ static IceTSparseImage composite_tile(const direct_frame *f, IceTInt tile,
             icetChainAddBack(&chain, image);
         }
     }
-    if (count == 0) return icetStrategyClearedImage(width, height);
+    if (count == 0) return icetTileClearedImage(width, height, f->layered);
     return chain.image;
 }
 
 IceTImage icetDirectCompose(void)
 {
     direct_frame f;
-    IceTInt tile = -1, num_requests;
+    IceTInt tile = -1;
     IceTBoolean correct = ICET_FALSE;
-    IceTCommRequest *requests;
+    IceTTileStore store;
+    IceTTileSends sends;
     IceTSparseImage own;
     IceTImage result = icetImageNull();
 
@@ -178,11 +201,13 @@ IceTImage icetDirectCompose(void)
     icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
     f.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     f.display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    f.layered = icetTileFrameLayered();
     icetTileSetValidPixels(-1, 0, 0);
 
-    requests = icetTileRequests(DIRECT_REQUEST_BUF, f.num_tiles);
-    if (requests == NULL) return result;
-    num_requests = post_sends(&f, requests, &own);
+    /* All images are in before any send is posted: a layered store may
+     * move them while it grows. */
+    store_images(&f, &store);
+    post_sends(&f, &store, &sends, &own);
 
     if (tile >= 0 && tile < f.num_tiles) {
         const IceTInt width = f.viewports[4*tile + 2];
@@ -194,6 +219,6 @@ IceTImage icetDirectCompose(void)
             icetTileSetValidPixels(tile, 0, width*height);
         }
     }
-    icetCommWaitall(num_requests, requests);
+    icetTileSendsWait(&sends);
     return result;
 }

@@ -1,10 +1,10 @@
 /* layered_support.c - which strategies composite layered images.
  *
- * Every single-image strategy does: they move, cut and combine images only
- * through common.c, which handles both kinds.  Of the multi-tile
- * strategies, those whose compose function is built on the single-image
- * ones and the common helpers are listed here; a strategy added later is
- * refused until it is checked with layered images (doc/layered.md).
+ * All of them: the single-image strategies move, cut and combine images
+ * only through common.c, which handles both kinds; the multi-tile ones
+ * through common.c and tile_exchange.c, which size layered buffers and
+ * receives from the images themselves.  A strategy added later is refused
+ * until it is checked with layered images (doc/layered.md).
  */
 
 #include <IceT.h>
@@ -15,13 +15,10 @@ IceTBoolean
 icetStrategySupportsLayeredImages(IceTEnum strategy)
 {
     switch (strategy) {
-      case ICET_STRATEGY_SEQUENTIAL:
-        return ICET_TRUE;
-      case ICET_STRATEGY_DIRECT:
-      case ICET_STRATEGY_SPLIT:
-      case ICET_STRATEGY_REDUCE:
+      case ICET_STRATEGY_SEQUENTIAL: case ICET_STRATEGY_DIRECT:
+      case ICET_STRATEGY_SPLIT: case ICET_STRATEGY_REDUCE:
       case ICET_STRATEGY_VTREE:
-        return ICET_FALSE;
+        return ICET_TRUE;
       default:
         icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
                        (unsigned)strategy);

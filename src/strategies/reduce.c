@@ -19,6 +19,9 @@
  *    display rank (or, without ICET_COLLECT_IMAGES, every member keeps
  *    its piece of the group's tile).
  *
+ * Layered images (doc/layered.md) take the same path: the receives of
+ * step 2 are sized by probing, and cleared images are layered ones.
+ *
  * Every rank derives the whole plan from everyone's contained tiles, so
  * the transfers of step 2 can follow one global order (tile, chunk,
  * position): each rank sends and receives in that order, and the first
@@ -281,13 +284,13 @@ static IceTSparseImage copy_sparse(IceTSparseImage image, IceTEnum pname)
 
 /* The receiver waits for an image of the tile's size whatever happens
  * here, so a failure still sends one. */
-static void send_tile_image(IceTInt tile, IceTInt to)
+static void send_tile_image(IceTInt tile, IceTInt to, IceTBoolean layered)
 {
     IceTSparseImage image = icetGetCompressedTileImage(tile);
     if (icetSparseImageIsNull(image)) {
         const IceTInt *viewport =
             icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS) + 4*tile;
-        image = icetStrategyClearedImage(viewport[2], viewport[3]);
+        image = icetTileClearedImage(viewport[2], viewport[3], layered);
     }
     icetStrategySendImage(image, to, REDUCE_TAG);
 }
@@ -315,7 +318,8 @@ static void chunk_add(chunk_composite *acc, IceTSparseImage image)
  * chunk this rank is a member for.  Returns the chunk's composite, or
  * the null image if this rank is in no group. */
 static IceTSparseImage distribute(const reduce_plan *p,
-                                  const IceTBoolean *masks, IceTInt rank)
+                                  const IceTBoolean *masks, IceTInt rank,
+                                  IceTBoolean layered)
 {
     const IceTInt *viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     const IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
@@ -335,15 +339,16 @@ static IceTSparseImage distribute(const reduce_plan *p,
             icetGetCompressedTileImage(tile);
         }
         if (p->rank_tile[rank] == tile) {
-            like = icetStrategyClearedImage(viewports[4*tile + 2],
-                                            viewports[4*tile + 3]);
+            /* Tells the receives the size and kind to expect. */
+            like = icetTileClearedImage(viewports[4*tile + 2],
+                                        viewports[4*tile + 3], layered);
         }
         for (j = 0; j < m; j++) {
             IceTInt end = chunk_begin(n, m, j + 1);
             for (i = chunk_begin(n, m, j); i < end; i++) {
                 IceTInt from = contrib[i], to = members[j];
                 if (from == rank && to != rank) {
-                    send_tile_image(tile, to);
+                    send_tile_image(tile, to, layered);
                 } else if (to == rank && from == rank) {
                     chunk_add(&acc, copy_sparse(
                         icetGetCompressedTileImage(tile), REDUCE_OWN_BUF));
@@ -362,6 +367,10 @@ static IceTSparseImage distribute(const reduce_plan *p,
         /* Only after an error: every chunk has an image.  Not a strategy
          * scratch buffer: this is the single-image strategy's input. */
         tile = p->rank_tile[rank];
+        if (layered) {
+            return icetGetStateBufferSparseLayeredImage(REDUCE_OWN_BUF,
+                viewports[4*tile + 2], viewports[4*tile + 3], 0);
+        }
         return icetGetStateBufferSparseImage(REDUCE_OWN_BUF,
                                              viewports[4*tile + 2],
                                              viewports[4*tile + 3]);
@@ -372,14 +381,23 @@ static IceTSparseImage distribute(const reduce_plan *p,
 /* ---- Results ------------------------------------------------------------- */
 
 /* The displayed tile when nobody draws into it. */
-static IceTImage background_tile(IceTInt tile, IceTBoolean correct)
+static IceTImage background_tile(IceTInt tile, IceTBoolean correct,
+                                 IceTBoolean layered)
 {
     const IceTInt *viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     IceTImage image = icetGetStateBufferImage(REDUCE_RESULT_BUF,
                                               viewports[4*tile + 2],
                                               viewports[4*tile + 3]);
     if (icetImageIsNull(image)) return image;
-    icetClearImage(image);
+    if (layered) {
+        /* The final blend writes the background (as every strategy's
+         * empty pixels get it), not the classic clear colour. */
+        icetDecompressImage(icetTileClearedImage(viewports[4*tile + 2],
+                                                 viewports[4*tile + 3],
+                                                 ICET_TRUE), image);
+    } else {
+        icetClearImage(image);
+    }
     if (correct) icetImageCorrectBackground(image);
     icetTileSetValidPixels(tile, 0, icetImageGetNumPixels(image));
     return image;
@@ -443,6 +461,7 @@ IceTImage icetReduceCompose(void)
     IceTInt total_images = 0, rank = 0, displayed = -1, tile;
     IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
     IceTBoolean correct = ICET_FALSE;
+    IceTBoolean layered = icetTileFrameLayered();
     IceTSparseImage input;
 
     icetTileSetValidPixels(-1, 0, 0);
@@ -459,11 +478,11 @@ IceTImage icetReduceCompose(void)
         return icetImageNull();
     }
 
-    input = distribute(&plan, masks, rank);
+    input = distribute(&plan, masks, rank, layered);
     tile = plan.rank_tile[rank];
     if (tile >= 0) {
         return compose_group(&plan, tile, rank, input, collect, correct);
     }
-    if (displayed >= 0) return background_tile(displayed, correct);
+    if (displayed >= 0) return background_tile(displayed, correct, layered);
     return icetImageNull();
 }

@@ -10,7 +10,9 @@
  * computes the same plan from everyone's contained-tile masks, and owns
  * at most one piece.  Without ICET_COLLECT_IMAGES the owners keep their
  * pieces (ICET_VALID_PIXELS_* say which); a tile nobody draws into is
- * background on its display rank either way.
+ * background on its display rank either way.  Layered images (doc/layered.md)
+ * take the same path: pieces are kept in a store that grows, travel as
+ * sized messages and are merged by the same chain.
  */
 
 #include <IceT.h>
@@ -37,6 +39,10 @@
 #define SPLIT_PLAN_BUF      ICET_STRATEGY_BUFFER_7
 #define SPLIT_PARTS_BUF     ICET_STRATEGY_BUFFER_8
 #define SPLIT_OFFSETS_BUF   ICET_STRATEGY_BUFFER_9
+#define SPLIT_SCRATCH_BUF   ICET_STRATEGY_BUFFER_10
+#define SPLIT_STORE_BUF_B   ICET_STRATEGY_BUFFER_11
+#define SPLIT_INDEX_BUF     ICET_STRATEGY_BUFFER_12
+#define SPLIT_COLLECT_BUF   ICET_STRATEGY_BUFFER_13
 
 typedef struct {
     IceTInt num_tiles, num_proc, rank;
@@ -49,6 +55,7 @@ typedef struct {
     IceTInt *first_piece;
     IceTInt *owners;
     IceTInt my_tile, my_piece;     /* the piece this rank owns, or -1 */
+    IceTBoolean layered;           /* the frame's images are layered */
 } split_frame;
 
 static IceTSizeType tile_pixels(const split_frame *f, IceTInt tile)
@@ -173,13 +180,15 @@ static IceTBoolean make_plan(split_frame *f)
     return ICET_TRUE;
 }
 
-/* Bytes to keep this rank's pieces until they are sent (8-byte aligned
- * bounds), or -1 on overflow. */
+/* Bytes of the store of a classic frame (8-byte aligned bounds of the
+ * pieces, so it never grows); 0 for a layered frame, whose store grows;
+ * -1 on overflow. */
 static IceTSizeType slab_size(const split_frame *f)
 {
     const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
     IceTInt64 total = 0;
     IceTInt tile;
+    if (f->layered) return 0;
     for (tile = 0; tile < f->num_tiles; tile++) {
         IceTInt n = f->num_pieces[tile];
         IceTSizeType width, height, bound;
@@ -193,109 +202,146 @@ static IceTSizeType slab_size(const split_frame *f)
     return (IceTSizeType)total;
 }
 
-/* Cuts image of tile into its pieces in slab; parts[k] (or the null image
- * after an error). */
+/* Cuts image of tile into parts[0..n): classic parts straight into slots
+ * of the store, layered ones into a scratch buffer (stored once checked). */
+static void split_image(const split_frame *f, IceTInt tile,
+                        IceTSparseImage image, IceTTileStore *store,
+                        IceTSparseImage *parts, IceTSizeType *offsets)
+{
+    const IceTInt n = f->num_pieces[tile];
+    const IceTInt first = f->first_piece[tile];
+    IceTSizeType width, height, slot;
+    IceTInt k;
+
+    if (f->layered) {
+        icetSparseImageSplitAlloc(image, 0, n, n, SPLIT_SCRATCH_BUF, parts,
+                                  offsets);
+        return;
+    }
+    piece_dims(f, tile, 0, &width, &height);
+    slot = icetSparseImageBufferSize(width, height);
+    /* All slots first: a reservation may move the others. */
+    for (k = 0; k < n; k++) {
+        if (icetTileStoreReserve(store, first + k, slot) == NULL) return;
+    }
+    for (k = 0; k < n; k++) {
+        parts[k] = icetSparseImageAssignBuffer(
+            icetTileStoreBytes(store, first + k), width, height);
+    }
+    icetSparseImageSplit(image, 0, n, n, parts, offsets);
+}
+
+/* Cuts image of tile into its pieces, stored as entries first_piece[tile]
+ * + k; an entry left empty (after an error) is sent as a placeholder. */
 static void cut_pieces(const split_frame *f, IceTInt tile,
-                       IceTSparseImage image, IceTByte *slab,
+                       IceTSparseImage image, IceTTileStore *store,
                        IceTSparseImage *parts)
 {
     const IceTInt n = f->num_pieces[tile];
+    const IceTInt first = f->first_piece[tile];
     const IceTSizeType pixels = tile_pixels(f, tile);
-    IceTSizeType width, height, slot;
     IceTSizeType *offsets;
     IceTInt k;
 
     for (k = 0; k < n; k++) parts[k] = icetSparseImageNull();
-    piece_dims(f, tile, 0, &width, &height);
-    slot = (icetSparseImageBufferSize(width, height) + 7) & ~(IceTSizeType)7;
     if (n == 1) {
-        IceTVoid *bytes = NULL;
-        IceTSizeType num_bytes = 0;
-        icetSparseImagePackageForSend(image, &bytes, &num_bytes);
-        if (bytes == NULL || num_bytes > slot) return;
-        memcpy(slab, bytes, (size_t)num_bytes);
-        parts[0] = icetSparseImageUnpackageFromReceive(slab);
+        icetTileStorePut(store, first, image);
         return;
     }
     offsets = icetGetStateBuffer(SPLIT_OFFSETS_BUF,
                             (IceTSizeType)(sizeof(IceTSizeType)*(size_t)n));
     if (offsets == NULL) return;
-    for (k = 0; k < n; k++) {
-        parts[k] = icetSparseImageAssignBuffer(slab + k*slot, width, height);
-    }
-    icetSparseImageSplit(image, 0, n, n, parts, offsets);
+    split_image(f, tile, image, store, parts, offsets);
     for (k = 0; k < n; k++) {
         /* Owners and the display rank compute the same offsets. */
-        if (offsets[k] != icetTilePieceOffset(pixels, n, k)
+        if (icetSparseImageIsNull(parts[k])
+            || offsets[k] != icetTilePieceOffset(pixels, n, k)
             || icetSparseImageGetNumPixels(parts[k])
                    != icetTilePieceSize(pixels, n, k)) {
             icetRaiseError(ICET_SANITY_CHECK_FAIL,
                            "Piece %d of tile %d is not where expected.",
                            (int)k, (int)tile);
-            parts[k] = icetSparseImageNull();
+            icetTileStoreDrop(store, first + k);
+        } else if (f->layered) {
+            icetTileStorePut(store, first + k, parts[k]);
         }
     }
 }
 
-/* Cuts this rank's image of every contained tile and posts the sends of
- * the pieces; *own is the piece this rank owns itself. */
-static IceTInt post_pieces(const split_frame *f, IceTCommRequest *requests,
-                           IceTSparseImage *own)
+/* Cuts this rank's image of every contained tile into the store. */
+static void store_pieces(const split_frame *f, IceTTileStore *store)
 {
     const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
     IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
     IceTSizeType size = slab_size(f);
-    IceTByte *slab = NULL;
     IceTSparseImage *parts;
-    IceTSizeType used = 0;
-    IceTInt num_requests = 0;
-    IceTInt tile, k;
+    IceTBoolean ok = ICET_FALSE;
+    IceTInt tile, total = 0;
 
-    *own = icetSparseImageNull();
+    for (tile = 0; tile < f->num_tiles; tile++) total += f->num_pieces[tile];
     parts = icetGetStateBuffer(SPLIT_PARTS_BUF,
               (IceTSizeType)(sizeof(IceTSparseImage)*(size_t)f->num_proc));
     if (size < 0) {
         icetRaiseError(ICET_OUT_OF_MEMORY,
                        "The pieces of this rank's tiles do not fit a"
                        " buffer.");
-    } else if (size > 0) {
-        slab = icetGetStateBuffer(SPLIT_SEND_BUF, size);
+    } else {
+        ok = icetTileStoreInit(store, SPLIT_SEND_BUF, SPLIT_STORE_BUF_B,
+                               SPLIT_INDEX_BUF, total, size);
     }
+    if (!ok || parts == NULL) store->num_entries = 0;  /* all empty */
     for (tile = 0; tile < f->num_tiles; tile++) {
-        const IceTInt n = f->num_pieces[tile];
         IceTSparseImage image;
-        IceTSizeType width, height;
-
-        if (!mine[tile] || n < 1) {
+        if (!mine[tile] || f->num_pieces[tile] < 1) {
             if (render_empty) icetGetCompressedTileImage(tile);
             continue;
         }
         image = icetGetCompressedTileImage(tile);
         if (icetSparseImageIsNull(image)) {
-            image = icetStrategyClearedImage(f->viewports[4*tile + 2],
-                                             f->viewports[4*tile + 3]);
+            image = icetTileClearedImage(f->viewports[4*tile + 2],
+                                         f->viewports[4*tile + 3],
+                                         f->layered);
         }
-        if (parts != NULL && slab != NULL && !icetSparseImageIsNull(image)) {
-            cut_pieces(f, tile, image, slab + used, parts);
-        } else if (parts != NULL) {
-            for (k = 0; k < n; k++) parts[k] = icetSparseImageNull();
+        if (store->num_entries > 0 && !icetSparseImageIsNull(image)) {
+            cut_pieces(f, tile, image, store, parts);
         }
-        piece_dims(f, tile, 0, &width, &height);
-        used += ((icetSparseImageBufferSize(width, height) + 7)
-                 & ~(IceTSizeType)7)*n;
-        for (k = 0; k < n; k++) {
-            const IceTInt owner = f->owners[f->first_piece[tile] + k];
-            IceTSparseImage part = parts != NULL ? parts[k]
-                                                 : icetSparseImageNull();
-            if (owner == f->rank) {
-                *own = part;
-            } else {
-                requests[num_requests++] = icetTileSendOrPlaceholder(
-                    part, owner, ICET_SPLIT_PIECE_TAG);
+    }
+}
+
+/* Posts the sends of the stored pieces; *own is the piece this rank owns
+ * itself. */
+static void post_pieces(const split_frame *f, const IceTTileStore *store,
+                        IceTTileSends *sends, IceTSparseImage *own)
+{
+    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    IceTInt num_messages = 0, num_requests = 0;
+    IceTInt tile, k, pass;
+
+    *own = icetSparseImageNull();
+    /* Pass 0 counts the requests, pass 1 posts them. */
+    for (pass = 0; pass < 2; pass++) {
+        if (pass == 1 && !icetTileSendsInit(sends, SPLIT_REQUEST_BUF,
+                                            num_messages, num_requests)) {
+            return;
+        }
+        for (tile = 0; tile < f->num_tiles; tile++) {
+            if (!mine[tile]) continue;
+            for (k = 0; k < f->num_pieces[tile]; k++) {
+                const IceTInt entry = f->first_piece[tile] + k;
+                const IceTInt owner = f->owners[entry];
+                IceTSparseImage part = icetTileStoreGet(store, entry);
+                if (owner == f->rank) {
+                    *own = part;
+                } else if (pass == 0) {
+                    num_messages++;
+                    num_requests += icetTileSendCount(part, f->layered);
+                } else {
+                    icetTileSendImage(sends, part, f->layered, owner,
+                                      ICET_SPLIT_PIECE_TAG);
+                }
             }
         }
     }
-    return num_requests;
 }
 
 /* The composite, in rank order, of every contributor's copy of the piece
@@ -317,7 +363,7 @@ static IceTSparseImage composite_piece(const split_frame *f,
         } else {
             image = icetTileRecvImage(received % 2 ? SPLIT_RECV_BUF_B
                                                    : SPLIT_RECV_BUF_A,
-                                      width, height, from,
+                                      width, height, f->layered, from,
                                       ICET_SPLIT_PIECE_TAG);
             received++;
         }
@@ -328,7 +374,7 @@ static IceTSparseImage composite_piece(const split_frame *f,
             icetChainAddBack(&chain, image);
         }
     }
-    if (count == 0) return icetStrategyClearedImage(width, height);
+    if (count == 0) return icetTileClearedImage(width, height, f->layered);
     return chain.image;
 }
 
@@ -342,8 +388,9 @@ static void assemble_tile(const split_frame *f, IceTInt tile,
     IceTInt k;
 
     if (n < 1) {
-        icetTileDecompress(icetStrategyClearedImage(f->viewports[4*tile + 2],
-                                                    f->viewports[4*tile + 3]),
+        icetTileDecompress(icetTileClearedImage(f->viewports[4*tile + 2],
+                                                f->viewports[4*tile + 3],
+                                                f->layered),
                            0, result, correct);
         return;
     }
@@ -354,7 +401,8 @@ static void assemble_tile(const split_frame *f, IceTInt tile,
             IceTSizeType width, height;
             piece_dims(f, tile, k, &width, &height);
             icetTimingCollectBegin();
-            piece = icetTileRecvImage(SPLIT_RECV_BUF_A, width, height, owner,
+            piece = icetTileRecvImage(SPLIT_RECV_BUF_A, width, height,
+                                      f->layered, owner,
                                       ICET_SPLIT_COLLECT_TAG);
             icetTimingCollectEnd();
         }
@@ -367,10 +415,11 @@ static void assemble_tile(const split_frame *f, IceTInt tile,
 IceTImage icetSplitCompose(void)
 {
     split_frame f;
-    IceTInt tile = -1, num_requests = 0, max_requests = 1;
+    IceTInt tile = -1;
     IceTBoolean correct = ICET_FALSE;
     IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
-    IceTCommRequest *requests;
+    IceTTileStore store;
+    IceTTileSends sends, collect_sends;
     IceTSparseImage own, piece = icetSparseImageNull();
     IceTImage result = icetImageNull();
     IceTInt t;
@@ -384,17 +433,18 @@ IceTImage icetSplitCompose(void)
     icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
     f.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
     f.display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    f.layered = icetTileFrameLayered();
     icetTileSetValidPixels(-1, 0, 0);
     for (t = 0; t < f.num_tiles; t++) {
         if (tile_pixels(&f, t) < 0) return result;
     }
     if (!make_plan(&f)) return result;
 
-    /* At most one send per piece of every tile, plus the collect. */
-    for (t = 0; t < f.num_tiles; t++) max_requests += f.num_pieces[t];
-    requests = icetTileRequests(SPLIT_REQUEST_BUF, max_requests);
-    if (requests == NULL) return result;
-    num_requests = post_pieces(&f, requests, &own);
+    /* All pieces are in before any send is posted: a layered store may
+     * move them while it grows. */
+    store_pieces(&f, &store);
+    post_pieces(&f, &store, &sends, &own);
+    collect_sends.requests = NULL;
 
     if (f.my_tile >= 0) {
         const IceTInt owned = f.my_tile;
@@ -412,9 +462,11 @@ IceTImage icetSplitCompose(void)
                 icetTileSetValidPixels(owned, offset,
                     icetTilePieceSize(pixels, n, f.my_piece));
             }
-        } else if (f.display_nodes[owned] != f.rank) {
-            requests[num_requests++] = icetTileSendImage(piece,
-                f.display_nodes[owned], ICET_SPLIT_COLLECT_TAG);
+        } else if (f.display_nodes[owned] != f.rank
+                   && icetTileSendsInit(&collect_sends, SPLIT_COLLECT_BUF, 1,
+                          icetTileSendCount(piece, f.layered))) {
+            icetTileSendImage(&collect_sends, piece, f.layered,
+                              f.display_nodes[owned], ICET_SPLIT_COLLECT_TAG);
         }
     }
 
@@ -428,6 +480,7 @@ IceTImage icetSplitCompose(void)
             icetTileSetValidPixels(tile, 0, width*height);
         }
     }
-    icetCommWaitall(num_requests, requests);
+    icetTileSendsWait(&sends);
+    icetTileSendsWait(&collect_sends);
     return result;
 }

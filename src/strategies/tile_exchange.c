@@ -1,5 +1,5 @@
-/* tile_exchange.c - sends, receives and bookkeeping shared by the DIRECT
- * and SPLIT strategies (see tile_exchange.h).
+/* tile_exchange.c - sends, receives, image stores and bookkeeping shared
+ * by the multi-tile strategies (see tile_exchange.h).
  */
 
 #include "tile_exchange.h"
@@ -10,39 +10,280 @@
 #include <IceTDevImage.h>
 #include <IceTDevState.h>
 
+#include "common.h"
+#include "../ice-t/frame_private.h"
 #include "../ice-t/image_layout.h"
+#include "../ice-t/layered_private.h"
 
 #include <stddef.h>
 #include <string.h>
 
-IceTCommRequest icetTileSendImage(IceTSparseImage image, int dest, int tag)
+/* ---- The store ---------------------------------------------------------- */
+
+IceTBoolean icetTileStoreInit(IceTTileStore *store, IceTEnum pa,
+                              IceTEnum pb, IceTEnum index_pname,
+                              IceTInt num_entries, IceTSizeType capacity)
 {
-    IceTVoid *buffer = NULL;
+    IceTSizeType *index;
+    IceTInt i;
+
+    store->pnames[0] = pa;
+    store->pnames[1] = pb;
+    store->current = 0;
+    store->bytes = NULL;
+    store->used = 0;
+    store->capacity = 0;
+    store->num_entries = 0;
+    if (num_entries < 0 || capacity < 0
+        || 2*(IceTInt64)num_entries*(IceTInt64)sizeof(IceTSizeType)
+               > 0x7FFFFFFF) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%d images do not fit a store.",
+                       (int)num_entries);
+        return ICET_FALSE;
+    }
+    index = icetGetStateBuffer(index_pname,
+                (IceTSizeType)(sizeof(IceTSizeType)
+                               *(size_t)(num_entries > 0 ? 2*num_entries : 1)));
+    if (index == NULL) return ICET_FALSE;
+    store->offsets = index;
+    store->sizes = index + num_entries;
+    for (i = 0; i < num_entries; i++) {
+        store->offsets[i] = -1;
+        store->sizes[i] = 0;
+    }
+    store->num_entries = num_entries;
+    if (capacity > 0) {
+        store->bytes = icetGetStateBuffer(pa, capacity);
+        if (store->bytes == NULL) return ICET_FALSE;
+        store->capacity = capacity;
+    }
+    return ICET_TRUE;
+}
+
+/* Moves the live entries to the other buffer, with room for need more
+ * bytes (twice what is then in use, so growing costs amortized O(1)). */
+static IceTBoolean store_grow(IceTTileStore *store, IceTInt64 need)
+{
+    IceTInt64 live = need, capacity;
+    IceTSizeType pos = 0;
+    IceTByte *fresh;
+    IceTInt i;
+    int next = 1 - store->current;
+
+    for (i = 0; i < store->num_entries; i++) {
+        if (store->offsets[i] >= 0) live += store->sizes[i];
+    }
+    if (live > 0x7FFFFFF8) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "Images of %lld bytes do not fit"
+                       " a buffer.", (long long)live);
+        return ICET_FALSE;
+    }
+    capacity = 2*live < 0x7FFFFFF8 ? 2*live : 0x7FFFFFF8;
+    fresh = icetGetStateBuffer(store->pnames[next], (IceTSizeType)capacity);
+    if (fresh == NULL) return ICET_FALSE;
+    for (i = 0; i < store->num_entries; i++) {
+        if (store->offsets[i] < 0) continue;
+        memcpy(fresh + pos, store->bytes + store->offsets[i],
+               (size_t)store->sizes[i]);
+        store->offsets[i] = pos;
+        pos += store->sizes[i];
+    }
+    store->bytes = fresh;
+    store->current = next;
+    store->used = pos;
+    store->capacity = (IceTSizeType)capacity;
+    return ICET_TRUE;
+}
+
+IceTByte *icetTileStoreReserve(IceTTileStore *store, IceTInt entry,
+                               IceTSizeType num_bytes)
+{
+    IceTInt64 need = ((IceTInt64)num_bytes + 7) & ~(IceTInt64)7;
+    if (entry < 0 || entry >= store->num_entries || num_bytes < 0) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "No entry %d of %d bytes in"
+                       " the image store.", (int)entry, (int)num_bytes);
+        return NULL;
+    }
+    icetTileStoreDrop(store, entry);
+    if (store->used + need > store->capacity && !store_grow(store, need)) {
+        return NULL;
+    }
+    store->offsets[entry] = store->used;
+    store->sizes[entry] = (IceTSizeType)need;
+    store->used += (IceTSizeType)need;
+    return store->bytes + store->offsets[entry];
+}
+
+IceTSparseImage icetTileStorePut(IceTTileStore *store, IceTInt entry,
+                                 IceTSparseImage image)
+{
+    IceTVoid *bytes = NULL;
     IceTSizeType size = 0;
-    icetSparseImagePackageForSend(image, &buffer, &size);
-    if (buffer == NULL || size <= 0) return ICET_COMM_REQUEST_NULL;
-    return icetCommIsend(buffer, size, ICET_BYTE, dest, tag);
+    IceTByte *copy;
+    IceTSparseImage stored;
+
+    if (icetSparseImageIsNull(image)) return image;
+    icetSparseImagePackageForSend(image, &bytes, &size);
+    if (bytes == NULL || size <= 0) return icetSparseImageNull();
+    copy = icetTileStoreReserve(store, entry, size);
+    if (copy == NULL) return icetSparseImageNull();
+    memcpy(copy, bytes, (size_t)size);
+    stored = icetSparseImageUnpackageFromReceive(copy);
+    if (icetSparseImageIsNull(stored)) icetTileStoreDrop(store, entry);
+    return stored;
+}
+
+IceTByte *icetTileStoreBytes(const IceTTileStore *store, IceTInt entry)
+{
+    if (entry < 0 || entry >= store->num_entries
+        || store->offsets[entry] < 0) {
+        return NULL;
+    }
+    return store->bytes + store->offsets[entry];
+}
+
+IceTSparseImage icetTileStoreGet(const IceTTileStore *store, IceTInt entry)
+{
+    /* The bytes were an image when they went in (Put unpacked them, or
+     * the caller assigned them), and moving them changed none: only the
+     * address is new, so no need to check them again. */
+    IceTSparseImage image = icetSparseImageNull();
+    image.opaque_internals = icetTileStoreBytes(store, entry);
+    return image;
+}
+
+void icetTileStoreDrop(IceTTileStore *store, IceTInt entry)
+{
+    if (entry < 0 || entry >= store->num_entries
+        || store->offsets[entry] < 0) {
+        return;
+    }
+    /* The last entry's room is reused at once; others wait for a move. */
+    if (store->offsets[entry] + store->sizes[entry] == store->used) {
+        store->used = store->offsets[entry];
+    }
+    store->offsets[entry] = -1;
+    store->sizes[entry] = 0;
+}
+
+/* ---- Messages ----------------------------------------------------------- */
+
+IceTBoolean icetTileFrameLayered(void)
+{
+    return icetFrameLayeredSparseLayers() >= 0 ? ICET_TRUE : ICET_FALSE;
+}
+
+IceTSparseImage icetTileClearedImage(IceTSizeType width, IceTSizeType height,
+                                     IceTBoolean layered)
+{
+    if (layered) {
+        return icetGetStateBufferSparseLayeredImage(ICET_SI_EMPTY_BUF, width,
+                                                    height, 0);
+    }
+    return icetStrategyClearedImage(width, height);
 }
 
 /* Too short to be an image, so the receiver rejects it. */
 static const IceTInt no_image[8] = { 0 };
 
-IceTCommRequest icetTileSendOrPlaceholder(IceTSparseImage image, int dest,
-                                          int tag)
+/* The bytes a send of image carries: its package, or the placeholder. */
+static void payload(IceTSparseImage image, const IceTVoid **bytes,
+                    IceTSizeType *size)
 {
-    if (icetSparseImageIsNull(image)) {
-        return icetCommIsend(no_image, (IceTSizeType)sizeof(no_image),
-                             ICET_BYTE, dest, tag);
+    IceTVoid *package = NULL;
+    *bytes = no_image;
+    *size = (IceTSizeType)sizeof(no_image);
+    if (icetSparseImageIsNull(image)) return;
+    icetSparseImagePackageForSend(image, &package, size);
+    if (package == NULL || *size <= 0) {
+        *size = (IceTSizeType)sizeof(no_image);
+        return;
     }
-    return icetTileSendImage(image, dest, tag);
+    *bytes = package;
 }
 
-/* The header must describe an image of the expected size in the current
- * formats that fits the bytes we could receive, before anyone reads runs
- * from it. */
+IceTInt icetTileSendCount(IceTSparseImage image, IceTBoolean layered)
+{
+    const IceTVoid *bytes;
+    IceTSizeType size;
+    if (!layered) return 1;
+    payload(image, &bytes, &size);
+    return icetCommIsendSizedCount(size);
+}
+
+IceTBoolean icetTileSendsInit(IceTTileSends *sends, IceTEnum pname,
+                              IceTInt num_messages, IceTInt max_requests)
+{
+    IceTInt64 bytes;
+    IceTInt i;
+    IceTByte *buffer;
+
+    sends->requests = NULL;
+    sends->headers = NULL;
+    sends->num_requests = sends->max_requests = 0;
+    sends->num_headers = sends->max_headers = 0;
+    if (num_messages < 1) num_messages = 1;
+    if (max_requests < 1) max_requests = 1;
+    bytes = (IceTInt64)max_requests*(IceTInt64)sizeof(IceTCommRequest)
+          + (IceTInt64)num_messages*(IceTInt64)sizeof(IceTInt);
+    if (max_requests < 0 || bytes > 0x7FFFFFFF) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%d messages are too many.",
+                       (int)num_messages);
+        return ICET_FALSE;
+    }
+    buffer = icetGetStateBuffer(pname, (IceTSizeType)bytes);
+    if (buffer == NULL) return ICET_FALSE;
+    sends->requests = (IceTCommRequest *)(void *)buffer;
+    sends->headers = (IceTInt *)(void *)(sends->requests + max_requests);
+    for (i = 0; i < max_requests; i++) {
+        sends->requests[i] = ICET_COMM_REQUEST_NULL;
+    }
+    sends->max_requests = max_requests;
+    sends->max_headers = num_messages;
+    return ICET_TRUE;
+}
+
+void icetTileSendImage(IceTTileSends *sends, IceTSparseImage image,
+                       IceTBoolean layered, int dest, int tag)
+{
+    const IceTVoid *bytes;
+    IceTSizeType size;
+    IceTInt count;
+
+    payload(image, &bytes, &size);
+    count = layered ? icetCommIsendSizedCount(size) : 1;
+    if (sends->requests == NULL
+        || sends->num_requests + count > sends->max_requests
+        || sends->num_headers >= sends->max_headers) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "No room to post a send to"
+                       " rank %d.", dest);
+        return;
+    }
+    if (!layered) {
+        sends->requests[sends->num_requests++] =
+            icetCommIsend(bytes, size, ICET_BYTE, dest, tag);
+        return;
+    }
+    sends->num_requests += icetCommIsendSized(bytes, size, dest, tag,
+                               &sends->headers[sends->num_headers++],
+                               sends->requests + sends->num_requests);
+}
+
+void icetTileSendsWait(IceTTileSends *sends)
+{
+    if (sends->requests == NULL) return;
+    icetCommWaitall(sends->num_requests, sends->requests);
+    sends->num_requests = 0;
+    sends->num_headers = 0;
+}
+
+/* The header must describe an image of the expected size and kind in the
+ * current formats that fits the bytes we could receive, before anyone
+ * reads runs from it. */
 static IceTBoolean header_fits(const IceTVoid *buffer,
                                IceTSizeType width,
                                IceTSizeType height,
+                               IceTInt magic,
                                IceTSizeType max_bytes)
 {
     IceTInt header[ICET_IMAGE_DATA_START_INDEX];
@@ -52,7 +293,7 @@ static IceTBoolean header_fits(const IceTVoid *buffer,
     memcpy(header, buffer, sizeof(header));
     icetGetEnumv(ICET_COLOR_FORMAT, &color_format); /* of this frame */
     icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);  /* of this frame */
-    return header[ICET_IMAGE_MAGIC_NUM_INDEX] == ICET_SPARSE_IMAGE_MAGIC_NUM
+    return header[ICET_IMAGE_MAGIC_NUM_INDEX] == magic
         && (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX] == color_format
         && (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX] == depth_format
         && header[ICET_IMAGE_WIDTH_INDEX] == width
@@ -62,52 +303,65 @@ static IceTBoolean header_fits(const IceTVoid *buffer,
         && header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] <= max_bytes;
 }
 
-IceTSparseImage icetTileRecvImage(IceTEnum pname,
-                                  IceTSizeType width,
-                                  IceTSizeType height,
-                                  int src,
-                                  int tag)
+/* The bytes of a classic image, bounded by its size; NULL if none. */
+static IceTVoid *recv_classic(IceTEnum pname, IceTSizeType width,
+                              IceTSizeType height, int src, int tag)
 {
     IceTSizeType max_bytes = icetSparseImageBufferSize(width, height);
-    IceTVoid *buffer;
-    IceTSparseImage image = icetSparseImageNull();
-
-    if (max_bytes < ICET_IMAGE_HEADER_BYTES) {
-        return icetGetStateBufferSparseImage(pname, width, height);
-    }
-    buffer = icetGetStateBuffer(pname, max_bytes);
-    if (buffer == NULL) return icetSparseImageNull();
+    IceTVoid *buffer = icetGetStateBuffer(pname, max_bytes);
+    if (buffer == NULL) return NULL;
     /* A short or failed receive must not leave an old image behind. */
     memset(buffer, 0, (size_t)ICET_IMAGE_HEADER_BYTES);
     icetCommRecv(buffer, max_bytes, ICET_BYTE, src, tag);
-    if (header_fits(buffer, width, height, max_bytes)) {
+    return header_fits(buffer, width, height, ICET_SPARSE_IMAGE_MAGIC_NUM,
+                       max_bytes) ? buffer : NULL;
+}
+
+/* The bytes of a layered image, sized by probing; NULL if none. */
+static IceTVoid *recv_layered(IceTEnum pname, IceTSizeType width,
+                              IceTSizeType height, int src, int tag)
+{
+    IceTSizeType num_bytes = 0;
+    IceTVoid *buffer = icetCommRecvSized(pname, src, tag, 0x7FFFFFFF,
+                                         &num_bytes);
+    if (buffer == NULL || num_bytes < ICET_IMAGE_HEADER_BYTES) return NULL;
+    return header_fits(buffer, width, height,
+                       (IceTInt)ICET_SPARSE_LAYERED_IMAGE_MAGIC_NUM,
+                       num_bytes) ? buffer : NULL;
+}
+
+IceTSparseImage icetTileRecvImage(IceTEnum pname,
+                                  IceTSizeType width,
+                                  IceTSizeType height,
+                                  IceTBoolean layered,
+                                  int src,
+                                  int tag)
+{
+    IceTVoid *buffer;
+    IceTSparseImage image = icetSparseImageNull();
+
+    if (!layered && icetSparseImageBufferSize(width, height)
+                        < ICET_IMAGE_HEADER_BYTES) {
+        return icetGetStateBufferSparseImage(pname, width, height);
+    }
+    buffer = layered ? recv_layered(pname, width, height, src, tag)
+                     : recv_classic(pname, width, height, src, tag);
+    if (buffer != NULL) {
         image = icetSparseImageUnpackageFromReceive(buffer);
     }
-    if (icetSparseImageIsNull(image)) {
+    if (icetSparseImageIsNull(image)
+        || icetSparseImageIsLayered(image) != layered) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "Rank %d did not send a %dx%d image in this frame's"
                        " formats (do all ranks define the same tiles?).",
                        src, (int)width, (int)height);
+        if (layered) {
+            return icetGetStateBufferSparseLayeredImage(pname, width, height,
+                                                        0);
+        }
         return icetGetStateBufferSparseImage(pname, width, height);
     }
     return image;
-}
-
-IceTCommRequest *icetTileRequests(IceTEnum pname, IceTInt count)
-{
-    IceTCommRequest *requests;
-    IceTInt i;
-    if (count < 1) count = 1;
-    if ((IceTInt64)count*(IceTInt64)sizeof(IceTCommRequest) > 0x7FFFFFFF) {
-        icetRaiseError(ICET_OUT_OF_MEMORY, "%d messages are too many.",
-                       (int)count);
-        return NULL;
-    }
-    requests = icetGetStateBuffer(pname,
-                   (IceTSizeType)(sizeof(IceTCommRequest)*(size_t)count));
-    if (requests == NULL) return NULL;
-    for (i = 0; i < count; i++) requests[i] = ICET_COMM_REQUEST_NULL;
-    return requests;
 }
 
 const IceTInt *icetTileComposeOrder(IceTEnum pname, IceTInt num_proc)

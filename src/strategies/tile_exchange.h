@@ -1,14 +1,15 @@
 /* tile_exchange.h - moving tile images and their pieces between ranks for
- * the DIRECT and SPLIT strategies (private to src/strategies).
+ * the multi-tile strategies (private to src/strategies).
  *
  * Deadlock freedom: every rank first posts all the sends of a phase as
  * non-blocking sends, and only then blocks in receives; a receive waits
  * only for sends already posted (or posted by a rank that never blocks
  * on this one), so no cycle of waiting ranks can form.
  *
- * An image travels as one ICET_BYTE message of its packaged bytes.  The
- * receiver knows the image's dimensions, so it receives into a buffer of
- * the bound for that size and checks the header before trusting it.
+ * A classic image travels as one ICET_BYTE message of its packaged
+ * bytes: the receiver knows its dimensions, so it receives into a buffer
+ * of the bound for that size and checks the header before trusting it.
+ * A layered image travels as a sized message (non-blocking pieces).
  */
 
 #ifndef ICET_STRATEGY_TILE_EXCHANGE_H
@@ -22,28 +23,86 @@
 #define ICET_SPLIT_PIECE_TAG    0x2640
 #define ICET_SPLIT_COLLECT_TAG  0x2680
 
-/* Packages image and posts a non-blocking send of it; the image's buffer
- * must stay untouched until the request is waited on.  A null image
- * raises an error and posts nothing (the request stays null). */
-IceTCommRequest icetTileSendImage(IceTSparseImage image, int dest, int tag);
+/* ---- Keeping images until they are sent ------------------------------ */
 
-/* As icetTileSendImage, but a null image (one that could not be made) goes
- * as a placeholder message, so the receiver still gets its message (and
- * rejects it) instead of waiting. */
-IceTCommRequest icetTileSendOrPlaceholder(IceTSparseImage image, int dest,
-                                          int tag);
+/* Copies of images (tile images, pieces, partial composites) in one
+ * buffer, entry by entry.  A classic frame sizes it up front from the
+ * image bounds; a layered image has no bound, so the store grows as
+ * entries arrive, moving (and compacting) the live entries into the other
+ * of two state buffers.  So hold entries by number, not by address, until
+ * the last one is in, and post no send from the store before that. */
+typedef struct {
+    IceTEnum pnames[2];
+    int current;              /* pnames[current] holds the bytes */
+    IceTByte *bytes;
+    IceTSizeType used, capacity;
+    IceTSizeType *offsets;    /* per entry, -1 when empty */
+    IceTSizeType *sizes;
+    IceTInt num_entries;
+} IceTTileStore;
 
-/* Receives an image of width x height from src into state buffer pname.
- * A message that is not such an image raises an error and yields a
- * cleared image of that size, so the composite goes on. */
+/* num_entries empty entries, capacity bytes to start with (index in
+ * state buffer index_pname).  ICET_FALSE after an error. */
+IceTBoolean icetTileStoreInit(IceTTileStore *store, IceTEnum pa,
+                              IceTEnum pb, IceTEnum index_pname,
+                              IceTInt num_entries, IceTSizeType capacity);
+/* Room for num_bytes (8-byte aligned) as entry, replacing what it held;
+ * NULL after an error.  May move the other entries. */
+IceTByte *icetTileStoreReserve(IceTTileStore *store, IceTInt entry,
+                               IceTSizeType num_bytes);
+/* A copy of image (which must not lie in the store) as entry; the null
+ * image after an error. */
+IceTSparseImage icetTileStorePut(IceTTileStore *store, IceTInt entry,
+                                 IceTSparseImage image);
+/* Where entry is now (NULL if empty); its image if it holds one. */
+IceTByte *icetTileStoreBytes(const IceTTileStore *store, IceTInt entry);
+IceTSparseImage icetTileStoreGet(const IceTTileStore *store, IceTInt entry);
+void icetTileStoreDrop(IceTTileStore *store, IceTInt entry);
+
+/* ---- Messages ---------------------------------------------------------- */
+
+/* Whether this frame composites layered images (frame_layered.c): then
+ * every image of the frame is layered, and images travel as sized
+ * messages (IceTDevCommunication.h) since no receiver can bound them. */
+IceTBoolean icetTileFrameLayered(void);
+
+/* A cleared image of width x height of the frame's kind. */
+IceTSparseImage icetTileClearedImage(IceTSizeType width, IceTSizeType height,
+                                     IceTBoolean layered);
+
+/* The non-blocking sends of a phase, waited on together. */
+typedef struct {
+    IceTCommRequest *requests;
+    IceTInt *headers;         /* size headers of sized messages */
+    IceTInt num_requests, max_requests;
+    IceTInt num_headers, max_headers;
+} IceTTileSends;
+
+/* Requests a send of image takes (a null image goes as a placeholder). */
+IceTInt icetTileSendCount(IceTSparseImage image, IceTBoolean layered);
+/* Room for num_messages sends of max_requests requests in all, in state
+ * buffer pname; ICET_FALSE after an error (then no send is posted). */
+IceTBoolean icetTileSendsInit(IceTTileSends *sends, IceTEnum pname,
+                              IceTInt num_messages, IceTInt max_requests);
+/* Packages image and posts its send; the image's buffer must stay
+ * untouched until the sends are waited on.  A null image (one that could
+ * not be made) goes as a placeholder, so the receiver still gets its
+ * message (and rejects it) instead of waiting.  Classic images go as one
+ * ICET_BYTE message, layered ones (layered set) as a sized message. */
+void icetTileSendImage(IceTTileSends *sends, IceTSparseImage image,
+                       IceTBoolean layered, int dest, int tag);
+void icetTileSendsWait(IceTTileSends *sends);
+
+/* Receives an image of width x height from src into state buffer pname:
+ * classic ones into a buffer of the bound for that size, layered ones
+ * sized by probing.  A message that is not such an image raises an error
+ * and yields a cleared image of that size, so the composite goes on. */
 IceTSparseImage icetTileRecvImage(IceTEnum pname,
                                   IceTSizeType width,
                                   IceTSizeType height,
+                                  IceTBoolean layered,
                                   int src,
                                   int tag);
-
-/* A state buffer of count requests, all null; NULL after an error. */
-IceTCommRequest *icetTileRequests(IceTEnum pname, IceTInt count);
 
 /* Front-to-back order of the ranks: the composite order when ordered
  * compositing is on and the strategy supports it, else rank order

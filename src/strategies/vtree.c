@@ -19,6 +19,10 @@
  * ICET_ORDERED_COMPOSITE.  The result is always the whole tile on its
  * display rank, so ICET_COLLECT_IMAGES changes nothing.
  *
+ * Layered images (doc/layered.md) take the same path; as no bound sizes
+ * them, the held images live in a store that grows, and each merge goes
+ * to a buffer sized from its two inputs.
+ *
  * Every rank derives all trees from everyone's contained tiles and walks
  * the transfers in one global order (round, tile): the first unfinished
  * transfer always has both ends waiting for it, so blocking messages
@@ -43,6 +47,9 @@
 #define VTREE_HELD_BUF    ICET_STRATEGY_BUFFER_2
 #define VTREE_POOL_BUF    ICET_STRATEGY_BUFFER_3
 #define VTREE_RECV_BUF    ICET_STRATEGY_BUFFER_4
+#define VTREE_MERGE_BUF   ICET_STRATEGY_BUFFER_5
+#define VTREE_STORE_BUF_B ICET_STRATEGY_BUFFER_6
+#define VTREE_INDEX_BUF   ICET_STRATEGY_BUFFER_7
 
 #define VTREE_TAG 0x2740
 
@@ -52,9 +59,12 @@ typedef struct {
     IceTInt *holders;        /* each tile's tree: display, contributors */
     IceTInt *holder_start;   /* num_tiles + 1 offsets into holders */
     IceTInt *my_pos;         /* this rank's position in each tree, or -1 */
+    IceTBoolean layered;     /* the frame's images are layered */
+    IceTTileStore store;     /* held images of a layered frame, by tile */
 } vtree_plan;
 
-/* This rank's partial image of a tile, in a slot of the pool. */
+/* This rank's partial image of a tile, in a slot of the pool (classic
+ * frames; layered ones keep it in the store). */
 typedef struct {
     IceTByte *slot;
     IceTSparseImage image;
@@ -141,9 +151,18 @@ static IceTByte *make_pool(const vtree_plan *p, held_image *held)
     return pool;
 }
 
+/* A cleared image of the tile: a stand-in for an image this rank cannot
+ * provide (so the receiver still gets what it waits for), or the start of
+ * a display rank that draws nothing there. */
+static IceTSparseImage cleared(const vtree_plan *p, IceTInt tile)
+{
+    return icetTileClearedImage(p->viewports[4*tile + 2],
+                                p->viewports[4*tile + 3], p->layered);
+}
+
 /* This rank's own image of the tile, or a cleared one if it draws
  * nothing there (a display rank). */
-static IceTSparseImage start_image(const vtree_plan *p, IceTInt tile,
+static IceTSparseImage start_image(vtree_plan *p, IceTInt tile,
                                    IceTByte *slot)
 {
     const IceTBoolean *mine = icetUnsafeStateGetBoolean(
@@ -154,6 +173,14 @@ static IceTSparseImage start_image(const vtree_plan *p, IceTInt tile,
     IceTVoid *bytes = NULL;
     IceTSizeType size = 0;
 
+    if (p->layered) {
+        image = icetSparseImageNull();
+        if (mine != NULL && mine[tile]) {
+            image = icetGetCompressedTileImage(tile);
+        }
+        if (icetSparseImageIsNull(image)) image = cleared(p, tile);
+        return icetTileStorePut(&p->store, tile, image);
+    }
     if (mine == NULL || !mine[tile]) {
         return icetSparseImageAssignBuffer(slot, width, height);
     }
@@ -172,29 +199,40 @@ static IceTSparseImage start_image(const vtree_plan *p, IceTInt tile,
     return icetSparseImageUnpackageFromReceive(slot);
 }
 
-/* Receives the image of the tile from `from` and merges it behind ours. */
-static void merge_from(const vtree_plan *p, IceTInt tile, IceTInt from,
+/* This rank's current image of the tile. */
+static IceTSparseImage held_of(const vtree_plan *p, const held_image *held,
+                               IceTInt tile)
+{
+    return p->layered ? icetTileStoreGet(&p->store, tile) : held[tile].image;
+}
+
+/* Receives the image of the tile from `from` and merges it behind ours
+ * (layered: into a buffer sized from the two, then kept in the store in
+ * place of ours). */
+static void merge_from(vtree_plan *p, IceTInt tile, IceTInt from,
                        int tag, held_image *held, IceTByte **spare)
 {
     held_image *h = &held[tile];
+    IceTSparseImage mine = held_of(p, held, tile);
     IceTSparseImage received = icetStrategyRecvImage(VTREE_RECV_BUF,
-                                                     h->image, from, tag);
-    IceTSparseImage merged = icetSparseImageAssignBuffer(
-        *spare, p->viewports[4*tile + 2], p->viewports[4*tile + 3]);
+                                                     mine, from, tag);
+    IceTSparseImage merged;
     IceTByte *old_slot = h->slot;
+    if (p->layered) {
+        merged = icetCompressedCompressedCompositeAlloc(mine, received,
+                                                        VTREE_MERGE_BUF);
+        if (!icetSparseImageIsNull(merged)) {
+            icetTileStorePut(&p->store, tile, merged);
+        }
+        return;
+    }
+    merged = icetSparseImageAssignBuffer(
+        *spare, p->viewports[4*tile + 2], p->viewports[4*tile + 3]);
     if (icetSparseImageIsNull(merged)) return;
     icetCompressedCompressedComposite(h->image, received, merged);
     h->image = merged;
     h->slot = *spare;
     *spare = old_slot;
-}
-
-/* A stand-in for an image this rank cannot provide, so the receiver
- * still gets what it waits for. */
-static IceTSparseImage cleared(const vtree_plan *p, IceTInt tile)
-{
-    return icetStrategyClearedImage(p->viewports[4*tile + 2],
-                                    p->viewports[4*tile + 3]);
 }
 
 /* All rounds of all trees; with broken set (no memory) this rank still
@@ -216,9 +254,10 @@ static void run_trees(vtree_plan *p, held_image *held,
             if (pos < 0) continue;
             if (pos % (2*span) == span) {
                 icetStrategySendImage(broken ? cleared(p, tile)
-                                             : held[tile].image,
+                                             : held_of(p, held, tile),
                                       tree[pos - span], tag);
                 p->my_pos[tile] = -1;   /* done with this tile */
+                if (p->layered && !broken) icetTileStoreDrop(&p->store, tile);
             } else if (pos % (2*span) == 0 && pos + span < tree_size(p, tile)) {
                 if (broken) {
                     icetStrategyRecvImage(VTREE_RECV_BUF, cleared(p, tile),
@@ -258,10 +297,21 @@ IceTImage icetVtreeCompose(void)
         return icetImageNull();
     }
 
+    plan.layered = icetTileFrameLayered();
     held = icetGetStateBuffer(VTREE_HELD_BUF,
         (IceTSizeType)(sizeof(held_image)*(size_t)plan.num_tiles));
-    if (held != NULL) spare = make_pool(&plan, held);
-    broken = spare == NULL;
+    if (held == NULL) {
+        broken = ICET_TRUE;
+    } else if (plan.layered) {
+        /* No bound to size slots by: a store that grows. */
+        for (tile = 0; tile < plan.num_tiles; tile++) held[tile].slot = NULL;
+        broken = !icetTileStoreInit(&plan.store, VTREE_POOL_BUF,
+                                    VTREE_STORE_BUF_B, VTREE_INDEX_BUF,
+                                    plan.num_tiles, 0);
+    } else {
+        spare = make_pool(&plan, held);
+        broken = spare == NULL;
+    }
     for (tile = 0; tile < plan.num_tiles && !broken; tile++) {
         /* Tiles in order on every rank, each once, so the draw callback
          * sees the same sequence everywhere. */
@@ -280,9 +330,10 @@ IceTImage icetVtreeCompose(void)
                                      plan.viewports[4*displayed + 3]);
     if (icetImageIsNull(result)) return result;
     if (correct) {
-        icetDecompressImageCorrectBackground(held[displayed].image, result);
+        icetDecompressImageCorrectBackground(held_of(&plan, held, displayed),
+                                             result);
     } else {
-        icetDecompressImage(held[displayed].image, result);
+        icetDecompressImage(held_of(&plan, held, displayed), result);
     }
     icetTileSetValidPixels(displayed, 0, icetImageGetNumPixels(result));
     return result;
