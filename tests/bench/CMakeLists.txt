@@ -10,3 +10,14 @@ target_link_libraries(bench_classic PRIVATE IceTMPI IceTCore m)
 add_executable(layered_bench layered_bench.c)
 target_compile_options(layered_bench PRIVATE ${ICET_WARNING_FLAGS})
 target_link_libraries(layered_bench PRIVATE IceTMPI IceTCore m)
+
+# The scene's layered images composited against the classic baseline over
+# an orbit (doc/benchmarks.md, scripts/bench-layered.sh).  Needs the scene
+# library (tests/scene), which tests/ or tests/mainjob configure first.
+if(TARGET icetScene)
+  add_executable(layered_timing layered_timing.c timing_options.c timing_scene.c)
+  target_compile_options(layered_timing PRIVATE ${ICET_WARNING_FLAGS})
+  target_link_libraries(layered_timing PRIVATE IceTMPI IceTCore icetScene m)
+else()
+  message(STATUS "layered_timing not built: it needs the scene library (icetScene)")
+endif()

@@ -1,0 +1,39 @@
+/* timing_options.h - the command line of layered_timing (its options
+ * are described at the top of layered_timing.c). */
+#ifndef TIMING_OPTIONS_H
+#define TIMING_OPTIONS_H
+
+#include <IceT.h>
+
+#include <stddef.h>
+
+#define MAX_LIST 16
+
+/* Layer modes of -layers: the tight count plus pad >= 0, or one per block. */
+#define PAD_BLOCKS (-1)
+
+typedef struct named_enum { const char *name; IceTEnum value; } named_enum;
+
+/* Names of the single-image strategies; options.si[] index this table. */
+extern const named_enum ts_single_images[];
+
+typedef struct options {
+    int width, height, vol[3], views, repeat, warmup, threads, accuracy, quiet;
+    int blocks[MAX_LIST], num_blocks, pad[MAX_LIST], num_pad; /* layer modes */
+    int si[MAX_LIST], num_si, ubyte[2], num_formats;
+    int all_formats[MAX_LIST];     /* per entry of si: run every format */
+    double zoom[MAX_LIST];
+    int num_zoom;
+    double azimuth, elevation, distance;
+    float opacity, step, mix, band_lo, band_hi;
+    unsigned long long seed;
+    const char *csv;
+} options;
+
+/* 0, or -1 on a bad or unknown option. */
+int ts_parse_options(int argc, char **argv, options *o);
+void ts_usage(const char *program);
+/* "tight", "blocks" or "+K" for a layer mode. */
+void ts_layer_mode_name(int pad, char *buf, size_t size);
+
+#endif
