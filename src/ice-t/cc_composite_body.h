@@ -25,6 +25,11 @@
  *                         Layered: the fragment lists merged by depth (the
  *                         hook also adds the fragments to w->frags and
  *                         takes them from f->frags_left, b->frags_left).
+ * Optional:
+ *   ICETCC_MERGE_STRETCH(f, b, w, k)  merges the next k records of both
+ *                         cursors (all active) as k ICETCC_MERGEs would;
+ *                         lets a hook keep its cursors in registers over a
+ *                         stretch (default: the loop of ICETCC_MERGE).
  */
 
 #ifndef ICETCC_FUNCTION
@@ -35,6 +40,15 @@
 #endif
 #ifndef ICETCC_MERGE
 #error "cc_composite_body.h needs ICETCC_MERGE"
+#endif
+#ifndef ICETCC_MERGE_STRETCH
+#define ICETCC_MERGE_STRETCH(f, b, w, k)                                     \
+    do {                                                                     \
+        IceTSizeType icetcc_i_;                                              \
+        for (icetcc_i_ = 0; icetcc_i_ < (k); icetcc_i_++) {                  \
+            ICETCC_MERGE(f, b, w);                                           \
+        }                                                                    \
+    } while (0)
 #endif
 
 static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
@@ -75,12 +89,9 @@ static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
             ICETCC_SPLIT_NAME(WriterAddRecords)(w, src, k, bytes, frags);
             back->inactive_left -= k;
         } else {
-            IceTSizeType i;
             k = front->active_left < back->active_left
               ? front->active_left : back->active_left;
-            for (i = 0; i < k; i++) {
-                ICETCC_MERGE(front, back, w);
-            }
+            ICETCC_MERGE_STRETCH(front, back, w, k);
             front->active_left -= k;
             back->active_left -= k;
             w->active += (IceTUInt)k;
@@ -93,3 +104,4 @@ static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
 #undef ICETCC_FUNCTION
 #undef ICETCC_SPLIT_NAME
 #undef ICETCC_MERGE
+#undef ICETCC_MERGE_STRETCH

@@ -179,6 +179,7 @@
 #include "split_body.h"
 
 static IceTBoolean icet_layer_overflow = ICET_FALSE;
+static IceTBoolean icet_layer_check = ICET_TRUE;
 
 void icetLayeredResetOverflow(void)
 {
@@ -190,62 +191,171 @@ IceTBoolean icetLayeredOverflowed(void)
     return icet_layer_overflow;
 }
 
-static inline void icetMergeFragments(IceTSparseCursor *f,
-                                      IceTSparseCursor *b,
-                                      IceTSparseWriter *w,
-                                      IceTSizeType color_bytes)
+void icetLayeredSetOverflowCheck(IceTBoolean check)
+{
+    icet_layer_check = check ? ICET_TRUE : ICET_FALSE;
+}
+
+/* Merges the next k records of f and b (both active) into w.  color_bytes
+ * and check are constants at every call, so each instantiation has its
+ * own loop: check == 0 (no merged count can exceed IceTLayerCount) drops
+ * the per-pixel overflow test.  Cursors live in locals: the copies write
+ * bytes, which the compiler must assume could alias the structs. */
+ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
+                                                IceTSparseCursor *b,
+                                                IceTSparseWriter *w,
+                                                IceTSizeType k,
+                                                const IceTSizeType color_bytes,
+                                                const int check)
 {
     const IceTSizeType frag = color_bytes + 4;
-    IceTSizeType nf = icetLoadLayerCount(f->pos);
-    IceTSizeType nb = icetLoadLayerCount(b->pos);
-    const IceTByte *pf, *pb, *ef, *eb;
-    IceTSizeType total, written = 0;
-    IceTByte *count_at = w->out;
-    IceTByte *out;
-    /* Counts beyond the runs' totals are corrupt: clamp, never overrun. */
-    if (nf > f->frags_left) nf = f->frags_left;
-    if (nb > b->frags_left) nb = b->frags_left;
-    pf = f->pos + ICET_LAYER_COUNT_BYTES;
-    pb = b->pos + ICET_LAYER_COUNT_BYTES;
-    ef = pf + nf*frag;
-    eb = pb + nb*frag;
-    total = nf + nb;
-    if ((IceTInt64)total > ICET_LAYER_COUNT_MAX) {
-        total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
-        icet_layer_overflow = ICET_TRUE;
-    }
-    /* A local output pointer: the copies could otherwise alias *w. */
-    out = w->out + ICET_LAYER_COUNT_BYTES;
-    while (written < total) {
-        const int from_back = pb < eb
-            && (pf >= ef || icetFragmentBefore(pb, pf, color_bytes));
-        if (from_back) {
-            memcpy(out, pb, (size_t)frag);
-            pb += frag;
-        } else {
-            memcpy(out, pf, (size_t)frag);
-            pf += frag;
+    const IceTByte *pf = f->pos, *pb = b->pos;
+    IceTSizeType left_f = f->frags_left, left_b = b->frags_left;
+    IceTSizeType frags = 0, i;
+    IceTByte *out = w->out;
+    IceTBoolean overflow = ICET_FALSE;
+
+    if (left_f == f->active_left && left_b == b->active_left) {
+        /* The rest of both runs has one fragment a pixel (1-layer
+         * images): records of one size, two of them make each output
+         * record, and no count needs reading (whatever a corrupt one
+         * says, this stays inside the sections the cursors checked). */
+        const IceTSizeType rec = ICET_LAYER_COUNT_BYTES + frag;
+        for (i = 0; i < k; i++) {
+            const IceTByte *a = pf + ICET_LAYER_COUNT_BYTES;
+            const IceTByte *c = pb + ICET_LAYER_COUNT_BYTES;
+            const int back_first = icetFragmentBefore(c, a, color_bytes);
+            icetStoreLayerCount(out, 2);
+            memcpy(out + ICET_LAYER_COUNT_BYTES, back_first ? c : a,
+                   (size_t)frag);
+            memcpy(out + ICET_LAYER_COUNT_BYTES + frag, back_first ? a : c,
+                   (size_t)frag);
+            out += ICET_LAYER_COUNT_BYTES + 2*frag;
+            pf += rec;
+            pb += rec;
         }
-        out += frag;
-        written++;
+        f->pos = pf;
+        b->pos = pb;
+        f->frags_left = left_f - k;
+        b->frags_left = left_b - k;
+        w->out = out;
+        w->frags += 2*k;
+        return;
     }
+
+    for (i = 0; i < k; i++) {
+        IceTSizeType nf = icetLoadLayerCount(pf);
+        IceTSizeType nb = icetLoadLayerCount(pb);
+        IceTSizeType total;
+        const IceTByte *ef, *eb;
+        IceTByte *count_at = out;
+        /* Counts beyond the runs' totals are corrupt: clamp, never
+         * overrun. */
+        if (nf > left_f) nf = left_f;
+        if (nb > left_b) nb = left_b;
+        left_f -= nf;
+        left_b -= nb;
+        pf += ICET_LAYER_COUNT_BYTES;
+        pb += ICET_LAYER_COUNT_BYTES;
+        out += ICET_LAYER_COUNT_BYTES;
+        if (nf == 1 && nb == 1) {
+            /* The common case; two never overflow (IceTLayerCount holds
+             * at least 127). */
+            const int back_first = icetFragmentBefore(pb, pf, color_bytes);
+            memcpy(out, back_first ? pb : pf, (size_t)frag);
+            memcpy(out + frag, back_first ? pf : pb, (size_t)frag);
+            out += 2*frag;
+            pf += frag;
+            pb += frag;
+            icetStoreLayerCount(count_at, 2);
+            frags += 2;
+            continue;
+        }
+        ef = pf + nf*frag;
+        eb = pb + nb*frag;
+        total = nf + nb;
+        if (check && (IceTInt64)total > ICET_LAYER_COUNT_MAX) {
+            /* Keeps the front-most fragments that fit. */
+            IceTSizeType written;
+            total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
+            overflow = ICET_TRUE;
+            for (written = 0; written < total; written++) {
+                if (pb < eb && (pf >= ef
+                                || icetFragmentBefore(pb, pf, color_bytes))) {
+                    memcpy(out, pb, (size_t)frag);
+                    pb += frag;
+                } else {
+                    memcpy(out, pf, (size_t)frag);
+                    pf += frag;
+                }
+                out += frag;
+            }
+        } else {
+            while (pf < ef && pb < eb) {
+                if (icetFragmentBefore(pb, pf, color_bytes)) {
+                    memcpy(out, pb, (size_t)frag);
+                    pb += frag;
+                } else {
+                    memcpy(out, pf, (size_t)frag);
+                    pf += frag;
+                }
+                out += frag;
+            }
+            /* The rest of one list, in one piece. */
+            if (pf < ef) {
+                memcpy(out, pf, (size_t)(ef - pf));
+                out += ef - pf;
+            }
+            if (pb < eb) {
+                memcpy(out, pb, (size_t)(eb - pb));
+                out += eb - pb;
+            }
+        }
+        icetStoreLayerCount(count_at, total);
+        frags += total;
+        pf = ef;
+        pb = eb;
+    }
+    f->pos = pf;
+    b->pos = pb;
+    f->frags_left = left_f;
+    b->frags_left = left_b;
     w->out = out;
-    icetStoreLayerCount(count_at, total);
-    f->pos = ef;
-    b->pos = eb;
-    f->frags_left -= nf;
-    b->frags_left -= nb;
-    w->frags += total;
+    w->frags += frags;
+    if (overflow) icet_layer_overflow = ICET_TRUE;
 }
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte
 #define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE(f, b, w) icetMergeFragments((f), (b), (w), 4)
+#define ICETCC_MERGE(f, b, w) \
+    icetMergeFragmentStretch((f), (b), (w), 1, 4, 1)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeFragmentStretch((f), (b), (w), (k), 4, 1)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredFloat
 #define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE(f, b, w) icetMergeFragments((f), (b), (w), 16)
+#define ICETCC_MERGE(f, b, w) \
+    icetMergeFragmentStretch((f), (b), (w), 1, 16, 1)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeFragmentStretch((f), (b), (w), (k), 16, 1)
+#include "cc_composite_body.h"
+
+/* Without the overflow test, when the frame's layer counts rule it out. */
+#define ICETCC_FUNCTION      icetCompositeSparseLayeredUByteFits
+#define ICETCC_SPLIT_NAME(x) x##Layered
+#define ICETCC_MERGE(f, b, w) \
+    icetMergeFragmentStretch((f), (b), (w), 1, 4, 0)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeFragmentStretch((f), (b), (w), (k), 4, 0)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseLayeredFloatFits
+#define ICETCC_SPLIT_NAME(x) x##Layered
+#define ICETCC_MERGE(f, b, w) \
+    icetMergeFragmentStretch((f), (b), (w), 1, 16, 0)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeFragmentStretch((f), (b), (w), (k), 16, 0)
 #include "cc_composite_body.h"
 
 #undef ICET_Z_INTO
@@ -590,9 +700,15 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
     }
     out = icetSparseImageRuns(dest_buffer);
     icetTimingLayerMergeBegin();
-    end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
-        ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
-        : icetCompositeSparseLayeredFloat(&front, &back, n, out);
+    if (icet_layer_check) {
+        end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+            ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
+            : icetCompositeSparseLayeredFloat(&front, &back, n, out);
+    } else {
+        end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+            ? icetCompositeSparseLayeredUByteFits(&front, &back, n, out)
+            : icetCompositeSparseLayeredFloatFits(&front, &back, n, out);
+    }
     icetTimingLayerMergeEnd();
     if (end == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",

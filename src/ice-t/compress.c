@@ -155,6 +155,46 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
     } while (0)
 #include "compress_body.h"
 
+/* One layer (the common case): every active pixel has exactly one
+ * fragment, so the count is a constant and the copies have fixed sizes.
+ * Its depth is still checked as it is read. */
+static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp)
+{
+    const IceTFloat d = icetLoadF32(dp);
+    if (!(d >= 0.0f && d <= 1.0f)) icet_layered_bad_depth = 1;
+    return 1;
+}
+
+#define ICETC_FUNCTION        icetCompressLayered1UByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
+#define ICETC_RUN_HEADER_BYTES 12
+#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
+    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne(dp))
+#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
+    do {                                                                     \
+        icetStoreLayerCount((out), 1);                                       \
+        (out) += ICET_LAYER_COUNT_BYTES;                                     \
+    } while (0)
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayered1Float
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_RUN_HEADER_BYTES 12
+#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
+    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne(dp))
+#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
+    do {                                                                     \
+        icetStoreLayerCount((out), 1);                                       \
+        (out) += ICET_LAYER_COUNT_BYTES;                                     \
+    } while (0)
+#include "compress_body.h"
+
 #define ICETC_FUNCTION        icetCompressLayeredFrontUByte
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
@@ -282,9 +322,15 @@ static void icetCompressWalkLayered(const IceTImage image,
     icet_layered_ties = 0;
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
         IceTByte *runs = icetSparseImageRuns(out);
-        end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
-            ? icetCompressLayeredUByte(walk, runs)
-            : icetCompressLayeredFloat(walk, runs);
+        if (layers == 1) {
+            end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+                ? icetCompressLayered1UByte(walk, runs)
+                : icetCompressLayered1Float(walk, runs);
+        } else {
+            end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+                ? icetCompressLayeredUByte(walk, runs)
+                : icetCompressLayeredFloat(walk, runs);
+        }
         if (icet_layered_ties) {
             icetLayeredCanonicalize(runs, end,
                                     icetColorFormatBytes(in_color));

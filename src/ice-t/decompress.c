@@ -118,9 +118,9 @@ static IceTDecodeFunction icetDecoder(IceTEnum sparse_color,
  * RGBA_UBYTE, floats otherwise).  A variable that is not set yet (the true
  * background before the first frame) reads as transparent black rather
  * than raising. */
-static void icetReadBackground(IceTEnum sparse_color,
-                               IceTBoolean correct,
-                               IceTByte background[16])
+void icetReadBackground(IceTEnum sparse_color,
+                        IceTBoolean correct,
+                        IceTByte background[16])
 {
     const IceTEnum color_pname = correct ? ICET_TRUE_BACKGROUND_COLOR
                                          : ICET_BACKGROUND_COLOR;

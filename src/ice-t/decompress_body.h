@@ -32,6 +32,12 @@
  *   ICETD_PUT_DEPTH(dp, rec)  writes the depth of the active record rec
  *                         at dp when the image has depth (default: depth
  *                         1 when records hold none).
+ *   ICETD_UNIFORM_RECORD_BYTES(header, active)  the size every record of
+ *                         the run would have if all were alike (layered:
+ *                         from the fragment total when it divides evenly),
+ *                         or 0.  The body then steps by that size while
+ *                         ICETD_RECORD_BYTES agrees, so a record's place
+ *                         does not wait for the previous record's count.
  * A layered decoder (fragments blended back to front into a flat image)
  * sets ICETD_DEPTH_BYTES 0, defines ICETD_RECORD_BYTES (count + n *
  * fragment bytes), a ICETD_PUT_COLOR that blends the record's fragments
@@ -75,6 +81,36 @@
     ((IceTInt64)(active)*ICETD_CLASSIC_RECORD_)
 #endif
 
+/* Colour (and depth) of the active record at pos. */
+#define ICETD_PUT_RECORD_()                                                  \
+    do {                                                                     \
+        ICETD_PUT_COLOR(color_out, pos);                                     \
+        color_out += (ICETD_COLOR_BYTES);                                    \
+        if ((ICETD_DEPTH_BYTES) != 0) {                                      \
+            /* A record with depth implies an image with depth. */          \
+            memcpy(depth_out, pos + (ICETD_COLOR_BYTES), 4);                 \
+            depth_out += 4;                                                  \
+        } else if (ICETD_HAS_PUT_DEPTH_ && depth_out != NULL) {              \
+            ICETD_PUT_DEPTH(depth_out, pos);                                 \
+            depth_out += 4;                                                  \
+        }                                                                    \
+    } while (0)
+
+/* Colour (and depth) of the active record at pos. */
+#define ICETD_PUT_RECORD_()                                                  \
+    do {                                                                     \
+        ICETD_PUT_COLOR(color_out, pos);                                     \
+        color_out += (ICETD_COLOR_BYTES);                                    \
+        if ((ICETD_DEPTH_BYTES) != 0) {                                      \
+            /* A record with depth implies an image with depth. */          \
+            memcpy(depth_out, pos + (ICETD_COLOR_BYTES), 4);                 \
+            depth_out += 4;                                                  \
+        } else if (ICETD_HAS_PUT_DEPTH_ && depth_out != NULL) {              \
+            ICETD_PUT_DEPTH(depth_out, pos);                                 \
+            depth_out += 4;                                                  \
+        }                                                                    \
+    } while (0)
+
 static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
                                    const IceTByte *runs_end,
                                    IceTSizeType num_pixels,
@@ -117,17 +153,23 @@ static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
             color_out += (size_t)active*(ICETD_COLOR_BYTES);
             pos += (size_t)active*(ICETD_COLOR_BYTES);
         } else {
-            for (i = 0; i < active; i++) {
-                ICETD_PUT_COLOR(color_out, pos);
-                color_out += (ICETD_COLOR_BYTES);
-                if ((ICETD_DEPTH_BYTES) != 0) {
-                    /* A record with depth implies an image with depth. */
-                    memcpy(depth_out, pos + (ICETD_COLOR_BYTES), 4);
-                    depth_out += 4;
-                } else if (ICETD_HAS_PUT_DEPTH_ && depth_out != NULL) {
-                    ICETD_PUT_DEPTH(depth_out, pos);
-                    depth_out += 4;
+            i = 0;
+#ifdef ICETD_UNIFORM_RECORD_BYTES
+            {
+                const IceTInt64 same =
+                    ICETD_UNIFORM_RECORD_BYTES(pos - ICETD_RUN_HEADER_BYTES,
+                                               active);
+                if (same > 0) {
+                    for (; i < active; i++) {
+                        if ((IceTInt64)ICETD_RECORD_BYTES(pos) != same) break;
+                        ICETD_PUT_RECORD_();
+                        pos += same;
+                    }
                 }
+            }
+#endif
+            for (; i < active; i++) {
+                ICETD_PUT_RECORD_();
                 pos += ICETD_RECORD_BYTES(pos);
             }
         }
@@ -154,3 +196,5 @@ static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
 #undef ICETD_HAS_PUT_DEPTH_
 #undef ICETD_COPY_STRETCHES_
 #undef ICETD_CLASSIC_RECORD_
+#undef ICETD_PUT_RECORD_
+#undef ICETD_UNIFORM_RECORD_BYTES

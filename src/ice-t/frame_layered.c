@@ -209,6 +209,8 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
     may_overflow = total > ICET_LAYER_COUNT_MAX;
 
     icetLayeredResetOverflow();
+    /* Merges test each pixel only when the counts could overflow. */
+    icetLayeredSetOverflowCheck(may_overflow);
     pending = ICET_TRUE;
     pending_layers = num_layers;
     pending_color = num_layers > 0 ? color_buffer : NULL;
@@ -218,6 +220,7 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
                                valid_pixels_viewport, projection_matrix,
                                modelview_matrix, background_color);
     pending = ICET_FALSE;
+    icetLayeredSetOverflowCheck(ICET_TRUE);
 
     if (may_overflow) {
         /* The pixel that overflowed may be on any rank; all report it. */

@@ -83,7 +83,20 @@ static inline void icetLayeredSkipRecords(const IceTSparseCursor *c,
         *frags = k;
         return;
     }
-    for (i = 0; i < k; i++) {
+    i = 0;
+    if (c->frags_left % c->active_left == 0) {
+        /* Records that all have the run's mean count (uniform layer
+         * counts): step by their size, so a record's place does not wait
+         * for the previous count; leave at the first that differs. */
+        const IceTSizeType each = c->frags_left/c->active_left;
+        const IceTSizeType stride = ICET_LAYER_COUNT_BYTES + each*c->unit;
+        while (i < k && icetLoadLayerCount(c->pos + b) == each) {
+            b += stride;
+            i++;
+        }
+        f = i*each;
+    }
+    for (; i < k; i++) {
         IceTSizeType n = icetLoadLayerCount(c->pos + b);
         if (n > c->frags_left - f) n = c->frags_left - f;
         f += n;
@@ -147,18 +160,32 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
                                IceTByte *color_out,
                                IceTByte *depth_out);
 
+/* The owner-side final blend (decompress_layered.c): every pixel of the
+ * sparse layered image blended as icetDecodeLayered does, into a classic
+ * sparse image in state buffer buffer_pname whose decompression (without
+ * background correction) gives the same bits as decompressing the layered
+ * image: colour records, plus the front-most depth unless
+ * ICET_COMPOSITE_ONE_BUFFER is on.  Null image after an error (raised). */
+IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
+                                       IceTEnum buffer_pname);
+
 /* Layer-count overflow during merging (composite.c): cleared at the start
  * of a layered frame, read at its end. */
 void icetLayeredResetOverflow(void);
 IceTBoolean icetLayeredOverflowed(void);
+/* Whether merges test each pixel's count against IceTLayerCount (on by
+ * default).  A frame whose allgathered layer counts cannot add up past it
+ * turns the test off for its duration, so no per-pixel check is paid. */
+void icetLayeredSetOverflowCheck(IceTBoolean check);
 
 /* The order of fragments in a merged list: nearer depth first (-0 == +0);
  * equal depths by their colour bytes (memcmp, smaller first), then -0
  * before +0.  Fragments it does not order are identical byte for byte, so
  * a merge by this rule gives the same bytes whatever the order of its
  * inputs.  a and b point to fragments (colour, then depth). */
-static inline int icetFragmentBefore(const IceTByte *a, const IceTByte *b,
-                                     IceTSizeType color_bytes)
+ICET_ALWAYS_INLINE int icetFragmentBefore(const IceTByte *a,
+                                          const IceTByte *b,
+                                          IceTSizeType color_bytes)
 {
     const IceTFloat da = icetLoadF32(a + color_bytes);
     const IceTFloat db = icetLoadF32(b + color_bytes);

@@ -17,6 +17,15 @@
 
 #include <string.h>
 
+/* Per-pixel helpers whose format arguments are constants at each call:
+ * they must be inlined for those constants to fold (fixed-size copies
+ * instead of library calls). */
+#if defined(__GNUC__)
+#define ICET_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define ICET_ALWAYS_INLINE static inline
+#endif
+
 /* Bytes of the two counts every run header starts with. */
 #define ICET_RUN_COUNTS_BYTES ((IceTSizeType)(2*sizeof(IceTRunLengthType)))
 
@@ -198,6 +207,13 @@ static inline void icetSparseImageSetUsedBytes(IceTSparseImage image,
     header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] =
         (IceTInt)(end - (const IceTByte *)header);
 }
+
+/* The colour decoding gives inactive pixels (decompress.c), in the
+ * image's bytes: ICET_BACKGROUND_COLOR(_WORD), or with correct the true
+ * background; unset state reads as transparent black. */
+void icetReadBackground(IceTEnum sparse_color,
+                        IceTBoolean correct,
+                        IceTByte background[16]);
 
 /* Leaves image as a valid sparse image of 0 x 0 pixels (no runs) after an
  * error, so that nothing downstream reads stale runs. */

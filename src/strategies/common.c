@@ -15,6 +15,8 @@
 #include <IceTDevState.h>
 #include <IceTDevTiming.h>
 
+#include "../ice-t/layered_private.h"
+
 #include <stddef.h>
 
 /* ---- A running composite --------------------------------------------- */
@@ -360,8 +362,34 @@ IceTInt icetStrategyBitReverse(IceTInt value, IceTInt num_bits)
 
 /* ---- Collecting ------------------------------------------------------- */
 
+#define ICET_COLLECT_BLENDED_BUF ICET_STRATEGY_COMMON_BUF_1
+
+/* Checks a piece against the result image and decodes it there. */
+static IceTBoolean collectPiece(IceTSparseImage image,
+                                IceTSizeType offset,
+                                IceTSizeType count,
+                                IceTInt member,
+                                IceTImage result_image)
+{
+    IceTSizeType total = icetImageGetNumPixels(result_image);
+    if (   icetSparseImageGetNumPixels(image) != count
+        || offset < 0 || offset > total - count) {
+        icetRaiseError(ICET_INVALID_VALUE,
+                       "Piece of %d pixels at %d from member %d does"
+                       " not fit an image of %d pixels",
+                       (int)icetSparseImageGetNumPixels(image),
+                       (int)offset, (int)member, (int)total);
+        return ICET_FALSE;
+    }
+    icetDecompressSubImage(image, offset, result_image);
+    return ICET_TRUE;
+}
+
 /* The collect timer covers the messages only: decompressing runs the
- * compress timer, and phase timers do not nest. */
+ * compress timer, and phase timers do not nest.  A layered piece is
+ * blended by the rank that owns it (doc/layered.md): the others send
+ * classic pieces, and the destination decodes its own piece directly,
+ * before it waits for theirs (same blend, same bits). */
 void icetSingleImageCollect(const IceTInt *compose_group,
                             IceTInt group_size,
                             IceTInt image_dest,
@@ -371,7 +399,8 @@ void icetSingleImageCollect(const IceTInt *compose_group,
 {
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
     IceTSizeType num_pixels = icetSparseImageGetNumPixels(piece);
-    IceTSizeType total, covered = 0;
+    const IceTBoolean layered = icetSparseImageIsLayered(piece);
+    IceTSizeType total, covered = 0, max_bytes;
     IceTInt member;
 
     if (me < 0 || image_dest < 0 || image_dest >= group_size) {
@@ -383,14 +412,19 @@ void icetSingleImageCollect(const IceTInt *compose_group,
 
     if (me != image_dest) {
         /* Where the piece goes, then (if not empty) the piece. */
+        IceTSparseImage send = piece;
         IceTInt header[2];
+        if (layered && num_pixels > 0) {
+            send = icetSparseLayeredBlend(piece, ICET_COLLECT_BLENDED_BUF);
+            if (icetSparseImageIsNull(send)) num_pixels = 0; /* raised */
+        }
         header[0] = piece_offset;
         header[1] = num_pixels;
         icetTimingCollectBegin();
         icetCommSend(header, 2, ICET_INT, compose_group[image_dest],
                      ICET_COLLECT_TAG);
         if (num_pixels > 0) {
-            icetStrategySendImage(piece, compose_group[image_dest],
+            icetStrategySendImage(send, compose_group[image_dest],
                                   ICET_COLLECT_TAG + 1);
         }
         icetTimingCollectEnd();
@@ -398,45 +432,41 @@ void icetSingleImageCollect(const IceTInt *compose_group,
     }
 
     total = icetImageGetNumPixels(result_image);
+    if (num_pixels > 0
+        && collectPiece(piece, piece_offset, num_pixels, me, result_image)) {
+        covered += num_pixels;
+    }
+    /* Bounded by the whole image in the pieces' format, so a bad header
+     * cannot make us allocate more than the image needs. */
+    if (layered) {
+        IceTInt64 bound = icetSparseImageBound64(total,
+            icetColorFormatBytes(icetSparseImageGetColorFormat(piece))
+            + (icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER) ? 0 : 4));
+        max_bytes = bound > 0x7FFFFFFF ? 0x7FFFFFFF : (IceTSizeType)bound;
+    } else {
+        max_bytes = icetSparseImageBufferSize(total, 1);
+    }
     for (member = 0; member < group_size; member++) {
-        IceTSparseImage image = piece;
-        IceTSizeType offset = piece_offset;
-        IceTSizeType count = num_pixels;
-        if (member != me) {
-            IceTInt header[2] = { 0, 0 };
-            IceTVoid *buffer = NULL;
-            icetTimingCollectBegin();
-            icetCommRecv(header, 2, ICET_INT, compose_group[member],
-                         ICET_COLLECT_TAG);
-            offset = header[0];
-            count = header[1];
-            if (count > 0) {
-                /* Bounded by the whole image, so a bad header cannot
-                 * make us allocate more than the image needs. */
-                buffer = icetCommRecvSized(
-                    ICET_STRATEGY_COMMON_BUF_0, compose_group[member],
-                    ICET_COLLECT_TAG + 1,
-                    icetSparseImageIsLayered(piece)
-                        ? 0x7FFFFFFF : icetSparseImageBufferSize(total, 1),
-                    NULL);
-            }
-            icetTimingCollectEnd();
-            if (buffer == NULL) continue;
-            image = icetSparseImageUnpackageFromReceive(buffer);
-            if (icetSparseImageIsNull(image)) continue;
+        IceTSparseImage image;
+        IceTInt header[2] = { 0, 0 };
+        IceTVoid *buffer = NULL;
+        if (member == me) continue;
+        icetTimingCollectBegin();
+        icetCommRecv(header, 2, ICET_INT, compose_group[member],
+                     ICET_COLLECT_TAG);
+        if (header[1] > 0) {
+            buffer = icetCommRecvSized(
+                ICET_STRATEGY_COMMON_BUF_0, compose_group[member],
+                ICET_COLLECT_TAG + 1, max_bytes, NULL);
         }
-        if (count <= 0) continue;
-        if (   icetSparseImageGetNumPixels(image) != count
-            || offset < 0 || offset > total - count) {
-            icetRaiseError(ICET_INVALID_VALUE,
-                           "Piece of %d pixels at %d from member %d does"
-                           " not fit an image of %d pixels",
-                           (int)icetSparseImageGetNumPixels(image),
-                           (int)offset, (int)member, (int)total);
-            continue;
+        icetTimingCollectEnd();
+        if (buffer == NULL) continue;
+        image = icetSparseImageUnpackageFromReceive(buffer);
+        if (icetSparseImageIsNull(image)) continue;
+        if (collectPiece(image, header[0], header[1], member,
+                         result_image)) {
+            covered += header[1];
         }
-        icetDecompressSubImage(image, offset, result_image);
-        covered += count;
     }
     if (covered != total) {
         icetRaiseError(ICET_SANITY_CHECK_FAIL,

@@ -9,7 +9,8 @@
  * classic image has one fragment of alpha 1/2 per pixel, the layered one
  * `layers` fragments whose depths interleave with the other ranks'.  The
  * time of a frame is the largest ICET_TOTAL_DRAW_TIME over the ranks;
- * the median over the frames is printed.
+ * the median over the frames is printed (LAYERED_BENCH_PHASES=1 adds the
+ * median of each phase's slowest rank).
  */
 
 #include <IceT.h>
@@ -27,44 +28,63 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Median over frames of the slowest rank's draw time, in seconds. */
+static const IceTEnum phases[] = {
+    ICET_COMPRESS_TIME, ICET_INTERLACE_TIME, ICET_BLEND_TIME,
+    ICET_LAYER_MERGE_TIME, ICET_COLLECT_TIME, ICET_TOTAL_DRAW_TIME
+};
+static const char *const phase_names[] = {
+    "compress", "interlace", "blend", "merge", "collect", "total"
+};
+#define NUM_PHASES ((int)(sizeof(phases)/sizeof(phases[0])))
+
+static double median_of(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof(double), cmp_double);
+    return v[n/2];
+}
+
+/* Median over frames of the slowest rank's draw time, in seconds.  With
+ * LAYERED_BENCH_PHASES set, rank 0 also prints the median over frames of
+ * each phase's slowest rank. */
 static double time_frames(int frames, int layered, int layers,
                           const float *color, const float *depth)
 {
     static const float background[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
-    double *times = malloc(sizeof(double)*(size_t)frames);
+    double *times = malloc(sizeof(double)*(size_t)frames*(NUM_PHASES + 1));
+    double *phase_times = times + frames;
     double median;
-    int f;
+    int f, k, rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     for (f = -1; f < frames; f++) {       /* frame -1 warms up */
-        IceTDouble t = 0.0, slowest = 0.0;
+        double mine[NUM_PHASES], slowest[NUM_PHASES];
         if (layered) {
             icetCompositeLayeredImage(color, depth, layers, NULL, NULL, NULL,
                                       background);
         } else {
             icetCompositeImage(color, NULL, NULL, NULL, NULL, background);
         }
-        icetGetDoublev(ICET_TOTAL_DRAW_TIME, &t);
-        MPI_Allreduce(&t, &slowest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-        if (f >= 0) times[f] = slowest;
-    }
-    if (getenv("LAYERED_BENCH_PHASES") != NULL) {
-        static const IceTEnum phases[] = {
-            ICET_COMPRESS_TIME, ICET_INTERLACE_TIME, ICET_BLEND_TIME,
-            ICET_LAYER_MERGE_TIME, ICET_COLLECT_TIME, ICET_TOTAL_DRAW_TIME
-        };
-        static const char *const names[] = {
-            "compress", "interlace", "blend", "merge", "collect", "total"
-        };
-        size_t k;
-        for (k = 0; k < sizeof(phases)/sizeof(phases[0]); k++) {
+        for (k = 0; k < NUM_PHASES; k++) {
             IceTDouble t = 0.0;
             icetGetDoublev(phases[k], &t);
-            printf("  %s %s %.2f ms\n", layered ? "layered" : "classic",
-                   names[k], 1000.0*t);
+            mine[k] = t;
+        }
+        MPI_Allreduce(mine, slowest, NUM_PHASES, MPI_DOUBLE, MPI_MAX,
+                      MPI_COMM_WORLD);
+        if (f < 0) continue;
+        times[f] = slowest[NUM_PHASES - 1];
+        for (k = 0; k < NUM_PHASES; k++) {
+            phase_times[k*frames + f] = slowest[k];
         }
     }
-    qsort(times, (size_t)frames, sizeof(double), cmp_double);
-    median = times[frames/2];
+    if (getenv("LAYERED_BENCH_PHASES") != NULL && rank == 0) {
+        printf("  %s:", layered ? "layered" : "classic");
+        for (k = 0; k < NUM_PHASES; k++) {
+            printf(" %s %.2f", phase_names[k],
+                   1000.0*median_of(phase_times + k*frames, frames));
+        }
+        printf(" ms\n");
+    }
+    median = median_of(times, frames);
     free(times);
     return median;
 }
