@@ -49,3 +49,12 @@ set_property(CACHE ICET_LAYER_COUNT_T PROPERTY STRINGS ${ICET_LAYER_COUNT_TYPES}
 if(NOT ICET_LAYER_COUNT_T IN_LIST ICET_LAYER_COUNT_TYPES)
   message(SEND_ERROR "ICET_LAYER_COUNT_T must be one of ${ICET_LAYER_COUNT_TYPES} (is \"${ICET_LAYER_COUNT_T}\").")
 endif()
+# The most fragments a pixel may hold: the type's range, capped by IceTInt
+# (num_layers is an IceTInt).
+if(ICET_LAYER_COUNT_T STREQUAL "IceTUnsignedInt8")
+  set(ICET_LAYER_COUNT_MAX 255)
+elseif(ICET_LAYER_COUNT_T STREQUAL "IceTUnsignedInt16")
+  set(ICET_LAYER_COUNT_MAX 65535)
+else()
+  set(ICET_LAYER_COUNT_MAX 2147483647)
+endif()

@@ -702,6 +702,18 @@ static void draw_frame_case(void)
                         == 0, "draw frame differs from composite");
         check_image(&c, px, image, bg_colored, 0, c.width);
     }
+    /* A colour format layered images do not take: refused before the
+     * callback runs, the null image on every rank. */
+    TH_COLOR(RGB_FLOAT);
+    draw_calls = 0;
+    icetDiagnostics(ICET_DIAG_OFF);
+    image = icetDrawFrame(NULL, NULL, bg_colored);
+    TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
+    icetDiagnostics(ICET_DIAG_FULL);
+    TH_CHECK(icetImageIsNull(image) && draw_calls == 0,
+             "RGB_FLOAT layered draw: image %s, %d callback call(s)",
+             icetImageIsNull(image) ? "null" : "not null", draw_calls);
+    icetSetColorFormat(c.color_format);
     icetLayeredDrawCallback(NULL);
     th_config_end();
     free(composited);

@@ -1056,6 +1056,11 @@ int t_layered_hard(void)
         multi_tile_frames,
 #endif
     };
+    th_config("layered hard: ICET_LAYER_COUNT_MAX is IceTLayerCount's range");
+    TH_CHECK((long long)ICET_LAYER_COUNT_MAX == layer_max(),
+             "IceTConfig.h says %lld, the type holds %lld",
+             (long long)ICET_LAYER_COUNT_MAX, layer_max());
+    th_config_end();
     TH_MODE(BLEND);
     TH_DEPTH(FLOAT);
     /* The depth is part of the result only without ONE_BUFFER. */

@@ -255,6 +255,7 @@ icetDrawFrame(const IceTDouble *projection_matrix,
         icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
         return icetImageNull();
     }
+    if (!icetFrameLayeredDrawAllowed()) return icetImageNull();
     begin_frame(projection_matrix, modelview_matrix, background_color);
     icetStateSetBoolean(ICET_PRE_RENDERED, ICET_FALSE); /* the callback draws */
     icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL); /* set per render */

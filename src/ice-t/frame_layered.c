@@ -92,6 +92,37 @@ IceTLayeredDrawCallbackType icetFrameLayeredCallback(void)
         icetUnsafeStateGetPointer(ICET_LAYERED_DRAW_FUNCTION)[0];
 }
 
+/* Formats and strategy of the current state can composite layered
+ * images; raises ICET_INVALID_OPERATION naming who if not. */
+static IceTBoolean layered_settings_valid(const char *who)
+{
+    IceTEnum formats[2] = { 0, 0 }, strategy = 0;
+    icetGetEnumv(ICET_COLOR_FORMAT, &formats[0]);
+    icetGetEnumv(ICET_DEPTH_FORMAT, &formats[1]);
+    icetGetEnumv(ICET_STRATEGY, &strategy);
+    if ((formats[0] != ICET_IMAGE_COLOR_RGBA_UBYTE
+         && formats[0] != ICET_IMAGE_COLOR_RGBA_FLOAT)
+        || formats[1] != ICET_IMAGE_DEPTH_FLOAT) {
+        icetRaiseError(ICET_INVALID_OPERATION, "%s: layered images need"
+                       " colour RGBA_UBYTE or RGBA_FLOAT and depth"
+                       " DEPTH_FLOAT.", who);
+        return ICET_FALSE;
+    }
+    if (icetStrategySupportsLayeredImages(strategy) != ICET_TRUE) {
+        icetRaiseError(ICET_INVALID_OPERATION, "%s: strategy %s does not"
+                       " composite layered images.", who,
+                       icetStrategyNameFromEnum(strategy));
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
+IceTBoolean icetFrameLayeredDrawAllowed(void)
+{
+    return icetFrameLayeredCallback() == NULL
+        || layered_settings_valid("icetDrawFrame");
+}
+
 void icetFrameLayeredDrawBegin(void)
 {
     IceTEnum mode = 0;
@@ -162,31 +193,14 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
 {
     /* Never read: stands in for NULL buffers of a rank without layers. */
     static const IceTFloat nothing[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
-    IceTEnum formats[2] = { 0, 0 }, strategy = 0;
     IceTInt ranks = 1, mine, i;
     IceTInt *counts;
     IceTInt64 total = 0;
     IceTBoolean bad = ICET_FALSE, may_overflow;
     IceTImage image;
 
-    icetGetEnumv(ICET_COLOR_FORMAT, &formats[0]);
-    icetGetEnumv(ICET_DEPTH_FORMAT, &formats[1]);
-    icetGetEnumv(ICET_STRATEGY, &strategy);
     icetGetIntegerv(ICET_NUM_PROCESSES, &ranks);
-    if ((formats[0] != ICET_IMAGE_COLOR_RGBA_UBYTE
-         && formats[0] != ICET_IMAGE_COLOR_RGBA_FLOAT)
-        || formats[1] != ICET_IMAGE_DEPTH_FLOAT) {
-        icetRaiseError(ICET_INVALID_OPERATION, "%s: layered images need"
-                       " colour RGBA_UBYTE or RGBA_FLOAT and depth"
-                       " DEPTH_FLOAT.", who);
-        return icetImageNull();
-    }
-    if (icetStrategySupportsLayeredImages(strategy) != ICET_TRUE) {
-        icetRaiseError(ICET_INVALID_OPERATION, "%s: strategy %s does not"
-                       " composite layered images.", who,
-                       icetStrategyNameFromEnum(strategy));
-        return icetImageNull();
-    }
+    if (!layered_settings_valid(who)) return icetImageNull();
 
     /* Everyone's count: tells whether merged counts can overflow, and
      * stops every rank together when one was given bad arguments. */

@@ -33,6 +33,9 @@ IceTSizeType icetFrameLayeredSparseLayers(void);
 
 /* The layered draw callback, or NULL when none is set. */
 IceTLayeredDrawCallbackType icetFrameLayeredCallback(void);
+/* Whether icetDrawFrame may draw: with a layered callback, the formats
+ * and strategy must take layered images (else ICET_INVALID_OPERATION). */
+IceTBoolean icetFrameLayeredDrawAllowed(void);
 /* Around a frame of icetDrawFrame: with a layered callback, overflow is
  * reset first and reported to every rank at the end (collective). */
 void icetFrameLayeredDrawBegin(void);

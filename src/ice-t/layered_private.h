@@ -32,13 +32,7 @@
 #define ICET_SPARSE_LAYERED_CLEARED_BYTES \
     (ICET_IMAGE_HEADER_BYTES + ICET_LAYERED_RUN_HEADER_BYTES)
 
-/* Largest value of IceTLayerCount (an unsigned or signed integer type). */
-#define ICET_LAYER_COUNT_MAX                                                 \
-    ((IceTInt64)((IceTLayerCount)-1 > 0                                      \
-        ? (sizeof(IceTLayerCount) >= 4 ? 0x7FFFFFFF                          \
-           : ((IceTInt64)1 << (8*sizeof(IceTLayerCount))) - 1)               \
-        : (sizeof(IceTLayerCount) >= 4 ? 0x7FFFFFFF                          \
-           : ((IceTInt64)1 << (8*sizeof(IceTLayerCount) - 1)) - 1)))
+/* ICET_LAYER_COUNT_MAX comes from IceTConfig.h. */
 
 /* The pointers follow the count, aligned as the fork's struct places them. */
 #define ICET_LAYERED_POINTER_ALIGN ((IceTSizeType)sizeof(const IceTVoid *))

@@ -24,6 +24,8 @@
 
 #include "common.h"
 #include "tile_exchange.h"
+#include "../ice-t/image_layout.h"
+#include "../ice-t/layered_private.h"
 #include "tile_masks.h"
 
 #include <stddef.h>
@@ -43,6 +45,7 @@
 #define SPLIT_STORE_BUF_B   ICET_STRATEGY_BUFFER_11
 #define SPLIT_INDEX_BUF     ICET_STRATEGY_BUFFER_12
 #define SPLIT_COLLECT_BUF   ICET_STRATEGY_BUFFER_13
+#define SPLIT_BLENDED_BUF   ICET_STRATEGY_BUFFER_14
 
 typedef struct {
     IceTInt num_tiles, num_proc, rank;
@@ -378,6 +381,38 @@ static IceTSparseImage composite_piece(const split_frame *f,
     return chain.image;
 }
 
+/* A piece its owner blended (icetSparseLayeredBlend): classic, with depth
+ * unless ICET_COMPOSITE_ONE_BUFFER, as a sized message bounded by that
+ * format.  NULL image after an error (raised). */
+static IceTSparseImage recv_blended(IceTSizeType width, IceTSizeType height,
+                                    int owner)
+{
+    IceTEnum blended_color = ICET_IMAGE_COLOR_NONE;
+    IceTInt64 bound;
+    IceTVoid *buffer;
+    IceTSparseImage image = icetSparseImageNull();
+
+    icetGetEnumv(ICET_COLOR_FORMAT, &blended_color); /* of this frame */
+    bound = icetSparseImageBound64((IceTInt64)width*height,
+                icetColorFormatBytes(blended_color)
+                + (icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER) ? 0 : 4));
+    buffer = icetCommRecvSized(SPLIT_RECV_BUF_A, owner,
+                               ICET_SPLIT_COLLECT_TAG,
+                               bound > 0x7FFFFFFF ? 0x7FFFFFFF
+                                                  : (IceTSizeType)bound,
+                               NULL);
+    if (buffer != NULL) image = icetSparseImageUnpackageFromReceive(buffer);
+    if (!icetSparseImageIsNull(image)
+        && (icetSparseImageIsLayered(image)
+            || icetSparseImageGetWidth(image) != width
+            || icetSparseImageGetHeight(image) != height)) {
+        icetRaiseError(ICET_INVALID_VALUE, "Rank %d did not send a blended"
+                       " %dx%d piece.", owner, (int)width, (int)height);
+        image = icetSparseImageNull();
+    }
+    return image;
+}
+
 /* The display rank puts the composited pieces of its tile together. */
 static void assemble_tile(const split_frame *f, IceTInt tile,
                           IceTSparseImage my_piece, IceTImage result,
@@ -401,9 +436,11 @@ static void assemble_tile(const split_frame *f, IceTInt tile,
             IceTSizeType width, height;
             piece_dims(f, tile, k, &width, &height);
             icetTimingCollectBegin();
-            piece = icetTileRecvImage(SPLIT_RECV_BUF_A, width, height,
-                                      f->layered, owner,
-                                      ICET_SPLIT_COLLECT_TAG);
+            piece = f->layered
+                ? recv_blended(width, height, owner)
+                : icetTileRecvImage(SPLIT_RECV_BUF_A, width, height,
+                                    ICET_FALSE, owner,
+                                    ICET_SPLIT_COLLECT_TAG);
             icetTimingCollectEnd();
         }
         if (icetSparseImageIsNull(piece)) continue;
@@ -462,11 +499,19 @@ IceTImage icetSplitCompose(void)
                 icetTileSetValidPixels(owned, offset,
                     icetTilePieceSize(pixels, n, f.my_piece));
             }
-        } else if (f.display_nodes[owned] != f.rank
-                   && icetTileSendsInit(&collect_sends, SPLIT_COLLECT_BUF, 1,
-                          icetTileSendCount(piece, f.layered))) {
-            icetTileSendImage(&collect_sends, piece, f.layered,
-                              f.display_nodes[owned], ICET_SPLIT_COLLECT_TAG);
+        } else if (f.display_nodes[owned] != f.rank) {
+            /* Blended here, where the pixels are: the display rank gets
+             * classic bytes and the blend is spread over the owners. */
+            IceTSparseImage send = piece;
+            if (f.layered && icetSparseImageIsLayered(piece)) {
+                send = icetSparseLayeredBlend(piece, SPLIT_BLENDED_BUF);
+            }
+            if (icetTileSendsInit(&collect_sends, SPLIT_COLLECT_BUF, 1,
+                                  icetTileSendCount(send, f.layered))) {
+                icetTileSendImage(&collect_sends, send, f.layered,
+                                  f.display_nodes[owned],
+                                  ICET_SPLIT_COLLECT_TAG);
+            }
         }
     }
 
