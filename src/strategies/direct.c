@@ -22,7 +22,6 @@
 
 #include "common.h"
 #include "tile_exchange.h"
-#include "tile_masks.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -38,13 +37,7 @@
 #define DIRECT_STORE_BUF_B  ICET_STRATEGY_BUFFER_8
 #define DIRECT_INDEX_BUF    ICET_STRATEGY_BUFFER_9
 
-typedef struct {
-    IceTInt num_tiles, num_proc, rank;
-    const IceTInt *viewports;      /* x, y, w, h per tile */
-    const IceTInt *display_nodes;
-    const IceTBoolean *masks;      /* row per rank */
-    IceTBoolean layered;           /* the frame's images are layered */
-} direct_frame;
+typedef IceTTileFrame direct_frame;
 
 /* Bytes of the store of a classic frame: the bound of each contained
  * tile, 8-byte aligned, so it never grows.  0 for a layered frame (which
@@ -185,24 +178,14 @@ static IceTSparseImage composite_tile(const direct_frame *f, IceTInt tile,
 IceTImage icetDirectCompose(void)
 {
     direct_frame f;
-    IceTInt tile = -1;
-    IceTBoolean correct = ICET_FALSE;
+    IceTInt tile;
     IceTTileStore store;
     IceTTileSends sends;
     IceTSparseImage own;
     IceTImage result = icetImageNull();
 
-    f.masks = icetStrategyAllTileMasks();
-    if (f.masks == NULL) return result;
-    icetGetIntegerv(ICET_NUM_TILES, &f.num_tiles);
-    icetGetIntegerv(ICET_NUM_PROCESSES, &f.num_proc);
-    icetGetIntegerv(ICET_RANK, &f.rank);
-    icetGetIntegerv(ICET_TILE_DISPLAYED, &tile);
-    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
-    f.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
-    f.display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
-    f.layered = icetTileFrameLayered();
-    icetTileSetValidPixels(-1, 0, 0);
+    if (!icetTileFrameBegin(&f)) return result;
+    tile = f.displayed;
 
     /* All images are in before any send is posted: a layered store may
      * move them while it grows. */
@@ -215,7 +198,7 @@ IceTImage icetDirectCompose(void)
         IceTSparseImage composite = composite_tile(&f, tile, own);
         result = icetGetStateBufferImage(DIRECT_RESULT_BUF, width, height);
         if (!icetImageIsNull(result)) {
-            icetTileDecompress(composite, 0, result, correct);
+            icetTileDecompress(composite, 0, result, f.correct);
             icetTileSetValidPixels(tile, 0, width*height);
         }
     }

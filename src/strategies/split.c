@@ -26,7 +26,6 @@
 #include "tile_exchange.h"
 #include "../ice-t/image_layout.h"
 #include "../ice-t/layered_private.h"
-#include "tile_masks.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -48,23 +47,19 @@
 #define SPLIT_BLENDED_BUF   ICET_STRATEGY_BUFFER_14
 
 typedef struct {
-    IceTInt num_tiles, num_proc, rank;
-    const IceTInt *viewports;      /* x, y, w, h per tile */
-    const IceTInt *display_nodes;
-    const IceTBoolean *masks;      /* row per rank */
+    IceTTileFrame t;               /* the frame's tiles and ranks */
     /* The plan: tile t has num_pieces[t] pieces, owned by
      * owners[first_piece[t] .. + num_pieces[t]). */
     IceTInt *num_pieces;
     IceTInt *first_piece;
     IceTInt *owners;
     IceTInt my_tile, my_piece;     /* the piece this rank owns, or -1 */
-    IceTBoolean layered;           /* the frame's images are layered */
 } split_frame;
 
 static IceTSizeType tile_pixels(const split_frame *f, IceTInt tile)
 {
-    return icetTileNumPixels(f->viewports[4*tile + 2],
-                             f->viewports[4*tile + 3]);
+    return icetTileNumPixels(f->t.viewports[4*tile + 2],
+                             f->t.viewports[4*tile + 3]);
 }
 
 /* Dimensions of piece k of tile: the whole tile when it is not cut (as
@@ -74,8 +69,8 @@ static void piece_dims(const split_frame *f, IceTInt tile, IceTInt k,
 {
     IceTInt n = f->num_pieces[tile];
     if (n == 1) {
-        *width = f->viewports[4*tile + 2];
-        *height = f->viewports[4*tile + 3];
+        *width = f->t.viewports[4*tile + 2];
+        *height = f->t.viewports[4*tile + 3];
     } else {
         *width = icetTilePieceSize(tile_pixels(f, tile), n, k);
         *height = 1;
@@ -90,13 +85,13 @@ static void count_pieces(split_frame *f, const IceTInt *counts)
     IceTInt total = 0, spare, given = 0;
     IceTInt tile;
 
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         if (counts[tile] > 0) total += counts[tile];
     }
     /* Display ranks are never spare, even of empty tiles: they have their
      * background to write (and a slice to show without collecting). */
-    spare = f->num_proc - f->num_tiles;
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    spare = f->t.num_proc - f->t.num_tiles;
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         IceTInt extra = 0;
         if (counts[tile] > 0 && spare > 0) {
             extra = (IceTInt)(((IceTInt64)spare*counts[tile])/total);
@@ -109,7 +104,7 @@ static void count_pieces(split_frame *f, const IceTInt *counts)
     while (given < spare) {
         IceTInt best = -1;
         IceTInt64 best_rest = -1;
-        for (tile = 0; tile < f->num_tiles; tile++) {
+        for (tile = 0; tile < f->t.num_tiles; tile++) {
             IceTInt64 share = (IceTInt64)spare*counts[tile];
             if (counts[tile] <= 0
                 || f->num_pieces[tile] > 1 + share/total) {
@@ -125,7 +120,7 @@ static void count_pieces(split_frame *f, const IceTInt *counts)
         given++;
     }
     /* A piece holds at least one pixel. */
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         IceTSizeType pixels = tile_pixels(f, tile);
         if (pixels < 1) pixels = 1;
         if (f->num_pieces[tile] > pixels) {
@@ -144,28 +139,28 @@ static IceTBoolean make_plan(split_frame *f)
     IceTInt tile, k, next = 0, num = 0;
 
     plan = icetGetStateBuffer(SPLIT_PLAN_BUF, (IceTSizeType)(sizeof(IceTInt)
-                              *(size_t)(2*f->num_tiles + 2*f->num_proc)));
+                              *(size_t)(2*f->t.num_tiles + 2*f->t.num_proc)));
     if (plan == NULL || counts == NULL) return ICET_FALSE;
     f->num_pieces = plan;
-    f->first_piece = plan + f->num_tiles;
-    f->owners = plan + 2*f->num_tiles;
-    taken = plan + 2*f->num_tiles + f->num_proc;
-    memset(taken, 0, sizeof(IceTInt)*(size_t)f->num_proc);
+    f->first_piece = plan + f->t.num_tiles;
+    f->owners = plan + 2*f->t.num_tiles;
+    taken = plan + 2*f->t.num_tiles + f->t.num_proc;
+    memset(taken, 0, sizeof(IceTInt)*(size_t)f->t.num_proc);
     count_pieces(f, counts);
 
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         f->first_piece[tile] = num;
         num += f->num_pieces[tile];
-        taken[f->display_nodes[tile]] = 1;
+        taken[f->t.display_nodes[tile]] = 1;
     }
     f->my_tile = -1;
     f->my_piece = -1;
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         for (k = 0; k < f->num_pieces[tile]; k++) {
-            IceTInt owner = f->display_nodes[tile];
+            IceTInt owner = f->t.display_nodes[tile];
             if (k > 0) {
-                while (next < f->num_proc && taken[next]) next++;
-                if (next >= f->num_proc) {
+                while (next < f->t.num_proc && taken[next]) next++;
+                if (next >= f->t.num_proc) {
                     icetRaiseError(ICET_SANITY_CHECK_FAIL,
                                    "More tile pieces than ranks.");
                     return ICET_FALSE;
@@ -174,7 +169,7 @@ static IceTBoolean make_plan(split_frame *f)
                 taken[next] = 1;
             }
             f->owners[f->first_piece[tile] + k] = owner;
-            if (owner == f->rank) {
+            if (owner == f->t.rank) {
                 f->my_tile = tile;
                 f->my_piece = k;
             }
@@ -188,11 +183,11 @@ static IceTBoolean make_plan(split_frame *f)
  * -1 on overflow. */
 static IceTSizeType slab_size(const split_frame *f)
 {
-    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    const IceTBoolean *mine = f->t.masks + f->t.rank*f->t.num_tiles;
     IceTInt64 total = 0;
     IceTInt tile;
-    if (f->layered) return 0;
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    if (f->t.layered) return 0;
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         IceTInt n = f->num_pieces[tile];
         IceTSizeType width, height, bound;
         if (!mine[tile] || n < 1) continue;
@@ -216,7 +211,7 @@ static void split_image(const split_frame *f, IceTInt tile,
     IceTSizeType width, height, slot;
     IceTInt k;
 
-    if (f->layered) {
+    if (f->t.layered) {
         icetSparseImageSplitAlloc(image, 0, n, n, SPLIT_SCRATCH_BUF, parts,
                                   offsets);
         return;
@@ -265,7 +260,7 @@ static void cut_pieces(const split_frame *f, IceTInt tile,
                            "Piece %d of tile %d is not where expected.",
                            (int)k, (int)tile);
             icetTileStoreDrop(store, first + k);
-        } else if (f->layered) {
+        } else if (f->t.layered) {
             icetTileStorePut(store, first + k, parts[k]);
         }
     }
@@ -274,16 +269,16 @@ static void cut_pieces(const split_frame *f, IceTInt tile,
 /* Cuts this rank's image of every contained tile into the store. */
 static void store_pieces(const split_frame *f, IceTTileStore *store)
 {
-    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    const IceTBoolean *mine = f->t.masks + f->t.rank*f->t.num_tiles;
     IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
     IceTSizeType size = slab_size(f);
     IceTSparseImage *parts;
     IceTBoolean ok = ICET_FALSE;
     IceTInt tile, total = 0;
 
-    for (tile = 0; tile < f->num_tiles; tile++) total += f->num_pieces[tile];
+    for (tile = 0; tile < f->t.num_tiles; tile++) total += f->num_pieces[tile];
     parts = icetGetStateBuffer(SPLIT_PARTS_BUF,
-              (IceTSizeType)(sizeof(IceTSparseImage)*(size_t)f->num_proc));
+              (IceTSizeType)(sizeof(IceTSparseImage)*(size_t)f->t.num_proc));
     if (size < 0) {
         icetRaiseError(ICET_OUT_OF_MEMORY,
                        "The pieces of this rank's tiles do not fit a"
@@ -293,7 +288,7 @@ static void store_pieces(const split_frame *f, IceTTileStore *store)
                                SPLIT_INDEX_BUF, total, size);
     }
     if (!ok || parts == NULL) store->num_entries = 0;  /* all empty */
-    for (tile = 0; tile < f->num_tiles; tile++) {
+    for (tile = 0; tile < f->t.num_tiles; tile++) {
         IceTSparseImage image;
         if (!mine[tile] || f->num_pieces[tile] < 1) {
             if (render_empty) icetGetCompressedTileImage(tile);
@@ -301,9 +296,9 @@ static void store_pieces(const split_frame *f, IceTTileStore *store)
         }
         image = icetGetCompressedTileImage(tile);
         if (icetSparseImageIsNull(image)) {
-            image = icetTileClearedImage(f->viewports[4*tile + 2],
-                                         f->viewports[4*tile + 3],
-                                         f->layered);
+            image = icetTileClearedImage(f->t.viewports[4*tile + 2],
+                                         f->t.viewports[4*tile + 3],
+                                         f->t.layered);
         }
         if (store->num_entries > 0 && !icetSparseImageIsNull(image)) {
             cut_pieces(f, tile, image, store, parts);
@@ -316,7 +311,7 @@ static void store_pieces(const split_frame *f, IceTTileStore *store)
 static void post_pieces(const split_frame *f, const IceTTileStore *store,
                         IceTTileSends *sends, IceTSparseImage *own)
 {
-    const IceTBoolean *mine = f->masks + f->rank*f->num_tiles;
+    const IceTBoolean *mine = f->t.masks + f->t.rank*f->t.num_tiles;
     IceTInt num_messages = 0, num_requests = 0;
     IceTInt tile, k, pass;
 
@@ -327,19 +322,19 @@ static void post_pieces(const split_frame *f, const IceTTileStore *store,
                                             num_messages, num_requests)) {
             return;
         }
-        for (tile = 0; tile < f->num_tiles; tile++) {
+        for (tile = 0; tile < f->t.num_tiles; tile++) {
             if (!mine[tile]) continue;
             for (k = 0; k < f->num_pieces[tile]; k++) {
                 const IceTInt entry = f->first_piece[tile] + k;
                 const IceTInt owner = f->owners[entry];
                 IceTSparseImage part = icetTileStoreGet(store, entry);
-                if (owner == f->rank) {
+                if (owner == f->t.rank) {
                     *own = part;
                 } else if (pass == 0) {
                     num_messages++;
-                    num_requests += icetTileSendCount(part, f->layered);
+                    num_requests += icetTileSendCount(part, f->t.layered);
                 } else {
-                    icetTileSendImage(sends, part, f->layered, owner,
+                    icetTileSendImage(sends, part, f->t.layered, owner,
                                       ICET_SPLIT_PIECE_TAG);
                 }
             }
@@ -358,15 +353,15 @@ static IceTSparseImage composite_piece(const split_frame *f,
     IceTInt from, received = 0, count = 0;
 
     piece_dims(f, tile, f->my_piece, &width, &height);
-    for (from = 0; from < f->num_proc; from++) {
+    for (from = 0; from < f->t.num_proc; from++) {
         IceTSparseImage image;
-        if (!f->masks[from*f->num_tiles + tile]) continue;
-        if (from == f->rank) {
+        if (!f->t.masks[from*f->t.num_tiles + tile]) continue;
+        if (from == f->t.rank) {
             image = own;
         } else {
             image = icetTileRecvImage(received % 2 ? SPLIT_RECV_BUF_B
                                                    : SPLIT_RECV_BUF_A,
-                                      width, height, f->layered, from,
+                                      width, height, f->t.layered, from,
                                       ICET_SPLIT_PIECE_TAG);
             received++;
         }
@@ -377,7 +372,7 @@ static IceTSparseImage composite_piece(const split_frame *f,
             icetChainAddBack(&chain, image);
         }
     }
-    if (count == 0) return icetTileClearedImage(width, height, f->layered);
+    if (count == 0) return icetTileClearedImage(width, height, f->t.layered);
     return chain.image;
 }
 
@@ -423,20 +418,20 @@ static void assemble_tile(const split_frame *f, IceTInt tile,
     IceTInt k;
 
     if (n < 1) {
-        icetTileDecompress(icetTileClearedImage(f->viewports[4*tile + 2],
-                                                f->viewports[4*tile + 3],
-                                                f->layered),
+        icetTileDecompress(icetTileClearedImage(f->t.viewports[4*tile + 2],
+                                                f->t.viewports[4*tile + 3],
+                                                f->t.layered),
                            0, result, correct);
         return;
     }
     for (k = 0; k < n; k++) {
         const IceTInt owner = f->owners[f->first_piece[tile] + k];
         IceTSparseImage piece = my_piece;
-        if (owner != f->rank) {
+        if (owner != f->t.rank) {
             IceTSizeType width, height;
             piece_dims(f, tile, k, &width, &height);
             icetTimingCollectBegin();
-            piece = f->layered
+            piece = f->t.layered
                 ? recv_blended(width, height, owner)
                 : icetTileRecvImage(SPLIT_RECV_BUF_A, width, height,
                                     ICET_FALSE, owner,
@@ -452,8 +447,8 @@ static void assemble_tile(const split_frame *f, IceTInt tile,
 IceTImage icetSplitCompose(void)
 {
     split_frame f;
-    IceTInt tile = -1;
-    IceTBoolean correct = ICET_FALSE;
+    IceTInt tile;
+    IceTBoolean correct;
     IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
     IceTTileStore store;
     IceTTileSends sends, collect_sends;
@@ -461,18 +456,10 @@ IceTImage icetSplitCompose(void)
     IceTImage result = icetImageNull();
     IceTInt t;
 
-    f.masks = icetStrategyAllTileMasks();
-    if (f.masks == NULL) return result;
-    icetGetIntegerv(ICET_NUM_TILES, &f.num_tiles);
-    icetGetIntegerv(ICET_NUM_PROCESSES, &f.num_proc);
-    icetGetIntegerv(ICET_RANK, &f.rank);
-    icetGetIntegerv(ICET_TILE_DISPLAYED, &tile);
-    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
-    f.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
-    f.display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
-    f.layered = icetTileFrameLayered();
-    icetTileSetValidPixels(-1, 0, 0);
-    for (t = 0; t < f.num_tiles; t++) {
+    if (!icetTileFrameBegin(&f.t)) return result;
+    tile = f.t.displayed;
+    correct = f.t.correct;
+    for (t = 0; t < f.t.num_tiles; t++) {
         if (tile_pixels(&f, t) < 0) return result;
     }
     if (!make_plan(&f)) return result;
@@ -490,8 +477,8 @@ IceTImage icetSplitCompose(void)
         piece = composite_piece(&f, own);
         if (!collect) {
             result = icetGetStateBufferImage(SPLIT_RESULT_BUF,
-                                             f.viewports[4*owned + 2],
-                                             f.viewports[4*owned + 3]);
+                                             f.t.viewports[4*owned + 2],
+                                             f.t.viewports[4*owned + 3]);
             if (!icetImageIsNull(result)) {
                 IceTSizeType offset = icetTilePieceOffset(pixels, n,
                                                           f.my_piece);
@@ -499,26 +486,26 @@ IceTImage icetSplitCompose(void)
                 icetTileSetValidPixels(owned, offset,
                     icetTilePieceSize(pixels, n, f.my_piece));
             }
-        } else if (f.display_nodes[owned] != f.rank) {
+        } else if (f.t.display_nodes[owned] != f.t.rank) {
             /* Blended here, where the pixels are: the display rank gets
              * classic bytes and the blend is spread over the owners. */
             IceTSparseImage send = piece;
-            if (f.layered && icetSparseImageIsLayered(piece)) {
+            if (f.t.layered && icetSparseImageIsLayered(piece)) {
                 send = icetSparseLayeredBlend(piece, SPLIT_BLENDED_BUF);
             }
             if (icetTileSendsInit(&collect_sends, SPLIT_COLLECT_BUF, 1,
-                                  icetTileSendCount(send, f.layered))) {
-                icetTileSendImage(&collect_sends, send, f.layered,
-                                  f.display_nodes[owned],
+                                  icetTileSendCount(send, f.t.layered))) {
+                icetTileSendImage(&collect_sends, send, f.t.layered,
+                                  f.t.display_nodes[owned],
                                   ICET_SPLIT_COLLECT_TAG);
             }
         }
     }
 
-    if (tile >= 0 && tile < f.num_tiles
+    if (tile >= 0 && tile < f.t.num_tiles
         && (collect || f.num_pieces[tile] == 0) && icetImageIsNull(result)) {
-        const IceTInt width = f.viewports[4*tile + 2];
-        const IceTInt height = f.viewports[4*tile + 3];
+        const IceTInt width = f.t.viewports[4*tile + 2];
+        const IceTInt height = f.t.viewports[4*tile + 3];
         result = icetGetStateBufferImage(SPLIT_RESULT_BUF, width, height);
         if (!icetImageIsNull(result)) {
             assemble_tile(&f, tile, piece, result, correct);

@@ -11,6 +11,7 @@
 #include <IceTDevState.h>
 
 #include "common.h"
+#include "tile_masks.h"
 #include "../ice-t/frame_private.h"
 #include "../ice-t/image_layout.h"
 #include "../ice-t/layered_private.h"
@@ -23,6 +24,24 @@
 IceTBoolean icetTileFrameLayered(void)
 {
     return icetFrameLayeredSparseLayers() >= 0 ? ICET_TRUE : ICET_FALSE;
+}
+
+IceTBoolean icetTileFrameBegin(IceTTileFrame *f)
+{
+    f->masks = icetStrategyAllTileMasks();
+    if (f->masks == NULL) return ICET_FALSE;
+    f->displayed = -1;
+    f->correct = ICET_FALSE;
+    icetGetIntegerv(ICET_NUM_TILES, &f->num_tiles);
+    icetGetIntegerv(ICET_NUM_PROCESSES, &f->num_proc);
+    icetGetIntegerv(ICET_RANK, &f->rank);
+    icetGetIntegerv(ICET_TILE_DISPLAYED, &f->displayed);
+    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &f->correct);
+    f->viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    f->display_nodes = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
+    f->layered = icetTileFrameLayered();
+    icetTileSetValidPixels(-1, 0, 0);
+    return ICET_TRUE;
 }
 
 IceTSparseImage icetTileClearedImage(IceTSizeType width, IceTSizeType height,

@@ -32,6 +32,21 @@
  * messages (IceTDevCommunication.h) since no receiver can bound them. */
 IceTBoolean icetTileFrameLayered(void);
 
+/* What DIRECT and SPLIT read of the frame before they start. */
+typedef struct {
+    IceTInt num_tiles, num_proc, rank;
+    IceTInt displayed;             /* tile this rank shows, or -1 */
+    IceTBoolean correct;           /* ICET_NEED_BACKGROUND_CORRECTION */
+    const IceTInt *viewports;      /* x, y, w, h per tile */
+    const IceTInt *display_nodes;
+    const IceTBoolean *masks;      /* contained tiles, row per rank */
+    IceTBoolean layered;           /* icetTileFrameLayered() */
+} IceTTileFrame;
+
+/* Fills f and clears ICET_VALID_PIXELS_*; ICET_FALSE if the tile masks
+ * could not be had (the error is raised). */
+IceTBoolean icetTileFrameBegin(IceTTileFrame *f);
+
 /* A cleared image of width x height of the frame's kind. */
 IceTSparseImage icetTileClearedImage(IceTSizeType width, IceTSizeType height,
                                      IceTBoolean layered);
