@@ -164,18 +164,9 @@
  * fit IceTLayerCount keeps its front-most fragments and is noted. */
 
 #define ICETS_NAME(x) x##Layered
-#define ICETS_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETS_READ_RUN_EXTRA(p, c) \
-    ((c)->frags_left = (IceTSizeType)icetLoadU32(p))
-#define ICETS_WRITE_RUN_EXTRA(p, w) icetStoreU32((p), (IceTUInt)(w)->frags)
-#define ICETS_SECTION_BYTES(c, active)                                       \
-    ((active) == 0 ? (IceTInt64)0                                            \
-     : (IceTInt64)(active)*ICET_LAYER_COUNT_BYTES                            \
-       + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
-/* Whole stretches only: the composite takes k = the rest of a run, or
+/* The composite takes whole stretches only: k = the rest of a run, or it
  * walks (a stretch shorter than the run's rest). */
-#define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
-    icetLayeredSkipRecords((c), (k), &(bytes), &(frags))
+#include "split_layered_hooks.h"
 #include "split_body.h"
 
 static IceTBoolean icet_layer_overflow = ICET_FALSE;

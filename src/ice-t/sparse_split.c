@@ -16,16 +16,7 @@
 #include "split_body.h"
 
 #define ICETS_NAME(x) x##Layered
-#define ICETS_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETS_READ_RUN_EXTRA(p, c) \
-    ((c)->frags_left = (IceTSizeType)icetLoadU32(p))
-#define ICETS_WRITE_RUN_EXTRA(p, w) icetStoreU32((p), (IceTUInt)(w)->frags)
-#define ICETS_SECTION_BYTES(c, active)                                       \
-    ((active) == 0 ? (IceTInt64)0                                            \
-     : (IceTInt64)(active)*ICET_LAYER_COUNT_BYTES                            \
-       + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
-#define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
-    icetLayeredSkipRecords((c), (k), &(bytes), &(frags))
+#include "split_layered_hooks.h"
 #include "split_body.h"
 
 /* ---- Helpers ------------------------------------------------------------ */
