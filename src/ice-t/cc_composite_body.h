@@ -30,6 +30,15 @@
  *                         cursors (all active) as k ICETCC_MERGEs would;
  *                         lets a hook keep its cursors in registers over a
  *                         stretch (default: the loop of ICETCC_MERGE).
+ *   ICETCC_WRITER_NAME(x) the ICETS_NAME of the split_body.h instantiation
+ *                         whose writer makes the output, when its records
+ *                         are not the inputs' (default ICETCC_SPLIT_NAME).
+ *   ICETCC_COPY(c, w, k)  puts the next k records of cursor c (all active,
+ *                         the other input inactive there) into w: moves
+ *                         c->pos, c->frags_left and c->active_left past
+ *                         them and counts them in w->active (default: the
+ *                         records moved unchanged, one memmove).  With a
+ *                         writer of another format, this converts them.
  */
 
 #ifndef ICETCC_FUNCTION
@@ -50,6 +59,19 @@
         }                                                                    \
     } while (0)
 #endif
+#ifndef ICETCC_WRITER_NAME
+#define ICETCC_WRITER_NAME(x) ICETCC_SPLIT_NAME(x)
+#endif
+#ifndef ICETCC_COPY
+#define ICETCC_COPY(c, w, k)                                                 \
+    do {                                                                     \
+        IceTSizeType icetcc_bytes_, icetcc_frags_;                           \
+        const IceTByte *icetcc_src_ = ICETCC_SPLIT_NAME(Take)(               \
+            (c), (k), &icetcc_bytes_, &icetcc_frags_);                       \
+        ICETCC_WRITER_NAME(WriterAddRecords)((w), icetcc_src_, (k),          \
+                                             icetcc_bytes_, icetcc_frags_);  \
+    } while (0)
+#endif
 
 static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
                                  IceTSparseCursor *back,
@@ -60,10 +82,9 @@ static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
     IceTSparseWriter *w = &writer;
     IceTSizeType left = num_pixels;
 
-    ICETCC_SPLIT_NAME(WriterBegin)(w, out);
+    ICETCC_WRITER_NAME(WriterBegin)(w, out);
     while (left > 0) {
-        IceTSizeType k, bytes, frags;
-        const IceTByte *src;
+        IceTSizeType k;
         while (front->inactive_left == 0 && front->active_left == 0) {
             if (!ICETCC_SPLIT_NAME(LoadRun)(front)) return NULL;
         }
@@ -73,20 +94,18 @@ static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
         if (front->inactive_left > 0 && back->inactive_left > 0) {
             k = front->inactive_left < back->inactive_left
               ? front->inactive_left : back->inactive_left;
-            ICETCC_SPLIT_NAME(WriterAddInactive)(w, k);
+            ICETCC_WRITER_NAME(WriterAddInactive)(w, k);
             front->inactive_left -= k;
             back->inactive_left -= k;
         } else if (front->inactive_left > 0) {
             k = front->inactive_left < back->active_left
               ? front->inactive_left : back->active_left;
-            src = ICETCC_SPLIT_NAME(Take)(back, k, &bytes, &frags);
-            ICETCC_SPLIT_NAME(WriterAddRecords)(w, src, k, bytes, frags);
+            ICETCC_COPY(back, w, k);
             front->inactive_left -= k;
         } else if (back->inactive_left > 0) {
             k = front->active_left < back->inactive_left
               ? front->active_left : back->inactive_left;
-            src = ICETCC_SPLIT_NAME(Take)(front, k, &bytes, &frags);
-            ICETCC_SPLIT_NAME(WriterAddRecords)(w, src, k, bytes, frags);
+            ICETCC_COPY(front, w, k);
             back->inactive_left -= k;
         } else {
             k = front->active_left < back->active_left
@@ -98,10 +117,12 @@ static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
         }
         left -= k;
     }
-    return ICETCC_SPLIT_NAME(WriterEnd)(w);
+    return ICETCC_WRITER_NAME(WriterEnd)(w);
 }
 
 #undef ICETCC_FUNCTION
 #undef ICETCC_SPLIT_NAME
 #undef ICETCC_MERGE
 #undef ICETCC_MERGE_STRETCH
+#undef ICETCC_WRITER_NAME
+#undef ICETCC_COPY

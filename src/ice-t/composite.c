@@ -638,22 +638,24 @@ icetCompressedCompressedCompositeClassic(const IceTSparseImage front_buffer,
                                          IceTSparseImage dest_buffer,
                                          const char *who);
 
-/* Layered sparse with sparse; dest was checked to differ from both. */
-static void icetCompositeLayered(const IceTSparseImage front_buffer,
-                                 const IceTSparseImage back_buffer,
-                                 IceTSparseImage dest_buffer,
-                                 const char *who)
+/* Checks two layered inputs of a merge and sets cursors over them.
+ * ICET_FALSE after raising. */
+static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
+                                          const IceTSparseImage back_buffer,
+                                          const char *who,
+                                          IceTSparseCursor *front,
+                                          IceTSparseCursor *back,
+                                          IceTEnum *color_format_out,
+                                          IceTSizeType *width_out,
+                                          IceTSizeType *height_out)
 {
     const IceTInt *fh, *bh;
     IceTEnum color_format;
     IceTSizeType width, height, n, frag;
-    IceTSparseCursor front, back;
-    IceTByte *out, *end;
 
     if (!icetSparseLayeredImageUsable(front_buffer, who)
-        || !icetSparseLayeredImageUsable(back_buffer, who)
-        || !icetSparseLayeredImageUsable(dest_buffer, who)) {
-        return;
+        || !icetSparseLayeredImageUsable(back_buffer, who)) {
+        return ICET_FALSE;
     }
     fh = icetSparseImageHeaderConst(front_buffer);
     bh = icetSparseImageHeaderConst(back_buffer);
@@ -668,22 +670,45 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
                        " and 0x%X cannot be merged.", who,
                        (unsigned)color_format,
                        (unsigned)bh[ICET_IMAGE_COLOR_FORMAT_INDEX]);
-        return;
+        return ICET_FALSE;
     }
     if (n != bh[ICET_IMAGE_WIDTH_INDEX]*bh[ICET_IMAGE_HEIGHT_INDEX]) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: images of %d and %d pixels.",
                        who, (int)n,
                        (int)(bh[ICET_IMAGE_WIDTH_INDEX]
                              *bh[ICET_IMAGE_HEIGHT_INDEX]));
-        return;
+        return ICET_FALSE;
     }
     frag = icetLayeredFragmentBytes(color_format);
-    CursorInitLayered(&front, icetSparseImageRunsConst(front_buffer),
+    CursorInitLayered(front, icetSparseImageRunsConst(front_buffer),
                       (const IceTByte *)fh
                           + fh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
-    CursorInitLayered(&back, icetSparseImageRunsConst(back_buffer),
+    CursorInitLayered(back, icetSparseImageRunsConst(back_buffer),
                       (const IceTByte *)bh
                           + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
+    *color_format_out = color_format;
+    *width_out = width;
+    *height_out = height;
+    return ICET_TRUE;
+}
+
+/* Layered sparse with sparse; dest was checked to differ from both. */
+static void icetCompositeLayered(const IceTSparseImage front_buffer,
+                                 const IceTSparseImage back_buffer,
+                                 IceTSparseImage dest_buffer,
+                                 const char *who)
+{
+    IceTEnum color_format;
+    IceTSizeType width, height, n;
+    IceTSparseCursor front, back;
+    IceTByte *out, *end;
+
+    if (!icetSparseLayeredImageUsable(dest_buffer, who)
+        || !icetLayeredMergeInputs(front_buffer, back_buffer, who, &front,
+                                   &back, &color_format, &width, &height)) {
+        return;
+    }
+    n = width*height;
     if (!icetSparseLayeredPrepareOutput(dest_buffer, color_format, width,
                                         height, who)) {
         icetSparseImageMakeEmpty(dest_buffer);
@@ -708,6 +733,25 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
         return;
     }
     icetSparseImageSetUsedBytes(dest_buffer, end);
+}
+
+IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
+                                                 const IceTSparseImage back,
+                                                 IceTEnum buffer_pname)
+{
+    static const char who[] = "icetSparseLayeredMergeBlendAlloc";
+    IceTEnum color_format;
+    IceTSizeType width, height;
+    IceTSparseCursor fc, bc;
+    /* A pixel that could overflow keeps its front-most fragments: that
+     * cut needs the merged list. */
+    if (icet_layer_check) return icetSparseImageNull();
+    if (!icetLayeredMergeInputs(front, back, who, &fc, &bc, &color_format,
+                                &width, &height)) {
+        return icetSparseImageNull();
+    }
+    return icetSparseLayeredMergeBlend(&fc, &bc, color_format, width, height,
+                                       buffer_pname, who);
 }
 
 IceTSparseImage

@@ -34,43 +34,37 @@ static inline IceTUByte icetLayeredToUByte(IceTFloat v)
     return (IceTUByte)scaled;
 }
 
-/* Blends the record at rec (count n, n fragments front to back) over the
- * float background and writes the pixel's colour at co.  Per channel,
- * back to front: acc = c + (1 - a)*acc.  Channels live in scalars (no
- * round trip through memory); is_float is a constant at every call. */
-ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
-                                           const IceTByte *rec,
-                                           IceTSizeType n,
-                                           const IceTFloat *background,
-                                           const int is_float)
+/* Blends the fragment at f under the running colour: per channel
+ * acc = c + (1 - a)*acc.  Every layered blend goes through this, back to
+ * front, so each pixel's result is the same float operations in the same
+ * order whichever pass makes it.  is_float is a constant at every call. */
+#define ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a)                         \
+    do {                                                                     \
+        IceTFloat icet_fr_, icet_fg_, icet_fb_, icet_fa_, icet_keep_;        \
+        if (is_float) {                                                      \
+            icet_fr_ = icetLoadF32(f);                                       \
+            icet_fg_ = icetLoadF32((f) + 4);                                 \
+            icet_fb_ = icetLoadF32((f) + 8);                                 \
+            icet_fa_ = icetLoadF32((f) + 12);                                \
+        } else {                                                             \
+            const IceTUByte *icet_u_ = (const IceTUByte *)(f);               \
+            icet_fr_ = (IceTFloat)icet_u_[0]/255.0f;                         \
+            icet_fg_ = (IceTFloat)icet_u_[1]/255.0f;                         \
+            icet_fb_ = (IceTFloat)icet_u_[2]/255.0f;                         \
+            icet_fa_ = (IceTFloat)icet_u_[3]/255.0f;                         \
+        }                                                                    \
+        icet_keep_ = 1.0f - icet_fa_;                                        \
+        (r) = icet_fr_ + icet_keep_*(r);                                     \
+        (g) = icet_fg_ + icet_keep_*(g);                                     \
+        (b) = icet_fb_ + icet_keep_*(b);                                     \
+        (a) = icet_fa_ + icet_keep_*(a);                                     \
+    } while (0)
+
+ICET_ALWAYS_INLINE void icetStoreBlended(IceTByte *co,
+                                         IceTFloat r, IceTFloat g,
+                                         IceTFloat b, IceTFloat a,
+                                         const int is_float)
 {
-    const IceTSizeType color_bytes = is_float ? 16 : 4;
-    const IceTSizeType frag = color_bytes + 4;
-    const IceTByte *f = rec + ICET_LAYER_COUNT_BYTES + n*frag;
-    IceTFloat r = background[0], g = background[1];
-    IceTFloat b = background[2], a = background[3];
-    IceTSizeType i;
-    for (i = 0; i < n; i++) {
-        IceTFloat fr, fg, fb, fa, keep;
-        f -= frag;
-        if (is_float) {
-            fr = icetLoadF32(f);
-            fg = icetLoadF32(f + 4);
-            fb = icetLoadF32(f + 8);
-            fa = icetLoadF32(f + 12);
-        } else {
-            const IceTUByte *u = (const IceTUByte *)f;
-            fr = (IceTFloat)u[0]/255.0f;
-            fg = (IceTFloat)u[1]/255.0f;
-            fb = (IceTFloat)u[2]/255.0f;
-            fa = (IceTFloat)u[3]/255.0f;
-        }
-        keep = 1.0f - fa;
-        r = fr + keep*r;
-        g = fg + keep*g;
-        b = fb + keep*b;
-        a = fa + keep*a;
-    }
     if (is_float) {
         icetStoreF32(co, r);
         icetStoreF32(co + 4, g);
@@ -82,6 +76,33 @@ ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
         co[2] = icetLayeredToUByte(b);
         co[3] = icetLayeredToUByte(a);
     }
+}
+
+/* Blends the record at rec (count n, n fragments front to back) over the
+ * float background and writes the pixel's colour at co.  Channels live in
+ * scalars (no round trip through memory). */
+ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
+                                           const IceTByte *rec,
+                                           IceTSizeType n,
+                                           const IceTFloat *background,
+                                           const int is_float)
+{
+    const IceTSizeType frag = (is_float ? 16 : 4) + 4;
+    const IceTByte *f = rec + ICET_LAYER_COUNT_BYTES + n*frag;
+    IceTFloat r = background[0], g = background[1];
+    IceTFloat b = background[2], a = background[3];
+    IceTSizeType i;
+    if (n == 1) {
+        /* Most pixels (a predictable branch): straight-line code. */
+        ICET_BLEND_FRAGMENT(f - frag, is_float, r, g, b, a);
+        icetStoreBlended(co, r, g, b, a, is_float);
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        f -= frag;
+        ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a);
+    }
+    icetStoreBlended(co, r, g, b, a, is_float);
 }
 
 #define ICETD_BG_(background) \
@@ -297,20 +318,63 @@ static IceTByte *icetBlendRunsAny(const IceTByte *runs,
     }
 }
 
+/* A classic sparse image of width x height in state buffer buffer_pname
+ * for blended records of color_format (plus depth unless
+ * ICET_COMPOSITE_ONE_BUFFER), holding every pixel active or at least
+ * min_bytes.  Null image after an error (raised). */
+static IceTSparseImage icetBlendedImageInBuffer(IceTEnum buffer_pname,
+                                                IceTEnum color_format,
+                                                IceTSizeType width,
+                                                IceTSizeType height,
+                                                IceTInt64 min_bytes,
+                                                const char *who)
+{
+    const IceTSizeType num_pixels = width*height;
+    /* The result keeps depth only where the output image will. */
+    const IceTEnum depth_format = icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER)
+                                ? ICET_IMAGE_DEPTH_NONE
+                                : ICET_IMAGE_DEPTH_FLOAT;
+    const IceTSizeType record = icetColorFormatBytes(color_format)
+                              + icetDepthFormatBytes(depth_format);
+    IceTInt64 bytes = icetSparseImageBound64(num_pixels, record);
+    IceTSparseImage out;
+    IceTInt *header;
+    if (bytes < min_bytes) bytes = min_bytes;
+    if (bytes > 0x7FFFFFFF) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: image too large.", who);
+        return icetSparseImageNull();
+    }
+    out = icetSparseImageAssignBuffer(
+        icetGetStateBuffer(buffer_pname, (IceTSizeType)bytes), width, height);
+    header = icetSparseImageHeader(out);
+    if (header == NULL) return out;
+    /* The buffer was sized for these formats and pixels. */
+    header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
+    header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)depth_format;
+    header[ICET_IMAGE_MAX_NUM_PIXELS_INDEX] = num_pixels;
+    return out;
+}
+
+/* Whether empty pixels need records holding the background (see above). */
+static int icetBlendFills(IceTEnum color_format,
+                          const IceTLayeredBackground *bg)
+{
+    IceTByte classic_bg[16];
+    icetReadBackground(color_format, ICET_FALSE, classic_bg);
+    return memcmp(bg->native, classic_bg,
+                  (size_t)icetColorFormatBytes(color_format)) != 0;
+}
+
 IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
                                        IceTEnum buffer_pname)
 {
     static const char who[] = "icetSparseLayeredBlend";
     const IceTInt *header;
-    IceTEnum color_format, depth_format;
-    IceTSizeType width, height, num_pixels, color_bytes, record;
-    IceTInt64 bytes;
+    IceTEnum color_format;
+    IceTSizeType width, height, num_pixels;
     IceTLayeredBackground bg;
-    IceTByte classic_bg[16];
     IceTSparseImage out;
-    IceTInt *out_header;
     IceTByte *end;
-    int fill;
 
     if (!icetSparseLayeredImageUsable(layered, who)) {
         return icetSparseImageNull();
@@ -327,41 +391,23 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
     width = header[ICET_IMAGE_WIDTH_INDEX];
     height = header[ICET_IMAGE_HEIGHT_INDEX];
     num_pixels = width*height;
-    /* The result keeps depth only where the output image will. */
-    depth_format = icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER)
-                 ? ICET_IMAGE_DEPTH_NONE : ICET_IMAGE_DEPTH_FLOAT;
-    color_bytes = icetColorFormatBytes(color_format);
-    record = color_bytes + icetDepthFormatBytes(depth_format);
     /* All pixels active (fill), or the input's runs one for one: a run
      * header and every record shrink, so the input's size bounds it. */
-    bytes = icetSparseImageBound64(num_pixels, record);
-    if (bytes < header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX]) {
-        bytes = header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
-    }
-    if (bytes > 0x7FFFFFFF) {
-        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: image too large.", who);
-        return icetSparseImageNull();
-    }
-    out = icetSparseImageAssignBuffer(
-        icetGetStateBuffer(buffer_pname, (IceTSizeType)bytes), width, height);
-    out_header = icetSparseImageHeader(out);
-    if (out_header == NULL) return out;
-    /* The buffer was sized for these formats and pixels. */
-    out_header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
-    out_header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)depth_format;
-    out_header[ICET_IMAGE_MAX_NUM_PIXELS_INDEX] = num_pixels;
+    out = icetBlendedImageInBuffer(buffer_pname, color_format, width, height,
+                                   header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
+                                   who);
+    if (icetSparseImageHeader(out) == NULL) return out;
 
     icetLayeredReadBackground(color_format, &bg);
-    icetReadBackground(color_format, ICET_FALSE, classic_bg);
-    fill = memcmp(bg.native, classic_bg, (size_t)color_bytes) != 0;
-
     icetTimingBlendBegin();
     end = icetBlendRunsAny(icetSparseImageRunsConst(layered),
                            (const IceTByte *)header
                                + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
                            num_pixels, icetSparseImageRuns(out), &bg,
-                           color_bytes == 16,
-                           depth_format == ICET_IMAGE_DEPTH_FLOAT, fill);
+                           icetColorFormatBytes(color_format) == 16,
+                           icetSparseImageGetDepthFormat(out)
+                               == ICET_IMAGE_DEPTH_FLOAT,
+                           icetBlendFills(color_format, &bg));
     icetTimingBlendEnd();
     if (end == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse layered"
@@ -370,6 +416,264 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
         return out;
     }
     if (num_pixels == 0) end = icetSparseImageRuns(out);
+    icetSparseImageSetUsedBytes(out, end);
+    return out;
+}
+
+/* ---- Merging and blending in one pass ------------------------------------
+ *
+ * The last merge of a piece (its strategy says which one that is) can
+ * blend as it merges and never write the merged lists: the output is the
+ * bytes that merging and then icetSparseLayeredBlend give.  A pixel's two
+ * lists are walked from their back ends, the later of the two last
+ * fragments first: for lists sorted by icetFragmentBefore (a total order
+ * on distinct fragments) that is the merge's order reversed, so every
+ * pixel is blended with the same operations in the same order.  Its depth
+ * is the merge's first fragment's.  Only when no merged count can pass
+ * IceTLayerCount (nothing to cut) and empty pixels stay inactive. */
+
+#define ICETS_NAME(x) x##MergeIn
+#include "split_layered_hooks.h"
+#include "split_body.h"
+#define ICETS_NAME(x) x##BlendOut
+#include "split_body.h"
+
+/* The float background of the merge being blended (set per image). */
+static IceTFloat icet_merge_blend_bg[4];
+
+/* Writes the front-most depth of a blended pixel (1 with no fragment). */
+#define ICET_PUT_FRONT_DEPTH(out, front, color_bytes)                        \
+    do {                                                                     \
+        if ((front) != NULL) memcpy((out), (front) + (color_bytes), 4);      \
+        else memcpy((out), &icet_far_depth, 4);                              \
+    } while (0)
+
+/* The next k records of c, where the other input has no pixel, blended as
+ * icetBlendRuns blends them. */
+ICET_ALWAYS_INLINE void icetBlendCopyStretch(IceTSparseCursor *c,
+                                             IceTSparseWriter *w,
+                                             IceTSizeType k,
+                                             const int is_float,
+                                             const int with_depth)
+{
+    const IceTSizeType color_bytes = is_float ? 16 : 4;
+    const IceTSizeType frag = color_bytes + 4;
+    const IceTByte *p = c->pos;
+    IceTSizeType left = c->frags_left, i;
+    IceTByte *out = w->out;
+    if (left == c->active_left) {
+        /* One fragment a pixel (as in the merge's fast path): fixed
+         * strides, no count read. */
+        const IceTSizeType rec = ICET_LAYER_COUNT_BYTES + frag;
+        for (i = 0; i < k; i++) {
+            icetBlendFragments(out, p, 1, icet_merge_blend_bg, is_float);
+            out += color_bytes;
+            if (with_depth) {
+                memcpy(out, p + ICET_LAYER_COUNT_BYTES + color_bytes, 4);
+                out += 4;
+            }
+            p += rec;
+        }
+        left -= k;
+    } else {
+        for (i = 0; i < k; i++) {
+            IceTSizeType n = icetLoadLayerCount(p);
+            if (n > left) n = left;   /* corrupt: stay inside the run */
+            left -= n;
+            icetBlendFragments(out, p, n, icet_merge_blend_bg, is_float);
+            out += color_bytes;
+            if (with_depth) {
+                ICET_PUT_FRONT_DEPTH(out, n > 0 ? p + ICET_LAYER_COUNT_BYTES
+                                                : NULL, color_bytes);
+                out += 4;
+            }
+            p += ICET_LAYER_COUNT_BYTES + n*frag;
+        }
+    }
+    c->pos = p;
+    c->frags_left = left;
+    c->active_left -= k;
+    w->out = out;
+    w->active += (IceTUInt)k;
+}
+
+/* The next k records of f and b (both active) merged and blended. */
+ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
+                                              IceTSparseCursor *b,
+                                              IceTSparseWriter *w,
+                                              IceTSizeType k,
+                                              const int is_float,
+                                              const int with_depth)
+{
+    const IceTSizeType color_bytes = is_float ? 16 : 4;
+    const IceTSizeType frag = color_bytes + 4;
+    const IceTFloat bg_r = icet_merge_blend_bg[0];
+    const IceTFloat bg_g = icet_merge_blend_bg[1];
+    const IceTFloat bg_b = icet_merge_blend_bg[2];
+    const IceTFloat bg_a = icet_merge_blend_bg[3];
+    const IceTByte *pf = f->pos, *pb = b->pos;
+    IceTSizeType left_f = f->frags_left, left_b = b->frags_left, i;
+    IceTByte *out = w->out;
+
+    if (left_f == f->active_left && left_b == b->active_left) {
+        /* One fragment a pixel on both sides (see the merge's fast path
+         * in composite.c): no count is read. */
+        const IceTSizeType rec = ICET_LAYER_COUNT_BYTES + frag;
+        for (i = 0; i < k; i++) {
+            const IceTByte *x = pf + ICET_LAYER_COUNT_BYTES;
+            const IceTByte *y = pb + ICET_LAYER_COUNT_BYTES;
+            const int back_first = icetFragmentBefore(y, x, color_bytes);
+            const IceTByte *near = back_first ? y : x;
+            const IceTByte *far = back_first ? x : y;
+            IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
+            ICET_BLEND_FRAGMENT(far, is_float, r, g, bl, a);
+            ICET_BLEND_FRAGMENT(near, is_float, r, g, bl, a);
+            icetStoreBlended(out, r, g, bl, a, is_float);
+            out += color_bytes;
+            if (with_depth) {
+                memcpy(out, near + color_bytes, 4);
+                out += 4;
+            }
+            pf += rec;
+            pb += rec;
+        }
+        left_f -= k;
+        left_b -= k;
+    } else {
+        for (i = 0; i < k; i++) {
+            IceTSizeType nf = icetLoadLayerCount(pf);
+            IceTSizeType nb = icetLoadLayerCount(pb);
+            const IceTByte *sf, *sb, *ef, *eb, *near = NULL;
+            IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
+            if (nf > left_f) nf = left_f;   /* corrupt: clamp */
+            if (nb > left_b) nb = left_b;
+            left_f -= nf;
+            left_b -= nb;
+            sf = pf + ICET_LAYER_COUNT_BYTES;
+            sb = pb + ICET_LAYER_COUNT_BYTES;
+            ef = sf + nf*frag;
+            eb = sb + nb*frag;
+            if (nb > 0 && (nf == 0 || icetFragmentBefore(sb, sf,
+                                                         color_bytes))) {
+                near = sb;
+            } else if (nf > 0) {
+                near = sf;
+            }
+            while (ef > sf && eb > sb) {
+                const IceTByte *lf = ef - frag, *lb = eb - frag;
+                if (icetFragmentBefore(lb, lf, color_bytes)) {
+                    ICET_BLEND_FRAGMENT(lf, is_float, r, g, bl, a);
+                    ef = lf;
+                } else {
+                    ICET_BLEND_FRAGMENT(lb, is_float, r, g, bl, a);
+                    eb = lb;
+                }
+            }
+            while (ef > sf) {
+                ef -= frag;
+                ICET_BLEND_FRAGMENT(ef, is_float, r, g, bl, a);
+            }
+            while (eb > sb) {
+                eb -= frag;
+                ICET_BLEND_FRAGMENT(eb, is_float, r, g, bl, a);
+            }
+            icetStoreBlended(out, r, g, bl, a, is_float);
+            out += color_bytes;
+            if (with_depth) {
+                ICET_PUT_FRONT_DEPTH(out, near, color_bytes);
+                out += 4;
+            }
+            pf = sf + nf*frag;
+            pb = sb + nb*frag;
+        }
+    }
+    f->pos = pf;
+    b->pos = pb;
+    f->frags_left = left_f;
+    b->frags_left = left_b;
+    w->out = out;
+}
+
+#define ICETCC_FUNCTION        icetMergeBlendUByte
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 0, 0)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 0, 0)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 0)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION        icetMergeBlendUByteDepth
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 0, 1)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 0, 1)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 1)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION        icetMergeBlendFloat
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 1, 0)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 1, 0)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 0)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION        icetMergeBlendFloatDepth
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 1, 1)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 1, 1)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 1)
+#include "cc_composite_body.h"
+
+#undef ICET_PUT_FRONT_DEPTH
+
+IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
+                                            IceTSparseCursor *back,
+                                            IceTEnum color_format,
+                                            IceTSizeType width,
+                                            IceTSizeType height,
+                                            IceTEnum buffer_pname,
+                                            const char *who)
+{
+    IceTLayeredBackground bg;
+    IceTSparseImage out;
+    IceTByte *runs, *end;
+    int is_float, with_depth;
+
+    icetLayeredReadBackground(color_format, &bg);
+    if (icetBlendFills(color_format, &bg)) return icetSparseImageNull();
+    out = icetBlendedImageInBuffer(buffer_pname, color_format, width, height,
+                                   0, who);
+    if (icetSparseImageHeader(out) == NULL) return out;
+    memcpy(icet_merge_blend_bg, bg.color, sizeof(icet_merge_blend_bg));
+    is_float = icetColorFormatBytes(color_format) == 16;
+    with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
+    runs = icetSparseImageRuns(out);
+    icetTimingLayerMergeBegin();
+    switch ((is_float ? 2 : 0) | (with_depth ? 1 : 0)) {
+      case 0: end = icetMergeBlendUByte(front, back, width*height, runs);
+              break;
+      case 1: end = icetMergeBlendUByteDepth(front, back, width*height, runs);
+              break;
+      case 2: end = icetMergeBlendFloat(front, back, width*height, runs);
+              break;
+      default: end = icetMergeBlendFloatDepth(front, back, width*height,
+                                              runs);
+               break;
+    }
+    icetTimingLayerMergeEnd();
+    if (end == NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",
+                       who);
+        icetClearSparseImage(out);
+        return out;
+    }
+    if (width*height == 0) end = runs;
     icetSparseImageSetUsedBytes(out, end);
     return out;
 }

@@ -163,6 +163,31 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
 IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
                                        IceTEnum buffer_pname);
 
+/* The last merge of a piece, blended in the same pass
+ * (decompress_layered.c): the inputs' cursors (fresh, over width x height
+ * pixels of layered color_format) merged and blended into the classic
+ * sparse image icetSparseLayeredBlend would make of their merge, in state
+ * buffer buffer_pname.  The caller rules out overflowing counts.  Returns
+ * the null image, reading nothing and raising nothing, when the frame's
+ * background needs records for empty pixels; after a corrupt input, a
+ * cleared image (raised). */
+IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
+                                            IceTSparseCursor *back,
+                                            IceTEnum color_format,
+                                            IceTSizeType width,
+                                            IceTSizeType height,
+                                            IceTEnum buffer_pname,
+                                            const char *who);
+
+/* Merges two sparse layered images and blends the result in one pass
+ * (composite.c): what icetSparseLayeredBlend gives for their merge, in
+ * buffer_pname.  The null image, raising nothing, when this frame cannot
+ * take that path (its merged counts could overflow IceTLayerCount, or its
+ * background fills empty pixels): the caller then merges as usual. */
+IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
+                                                 const IceTSparseImage back,
+                                                 IceTEnum buffer_pname);
+
 /* Layer-count overflow during merging (composite.c): cleared at the start
  * of a layered frame, read at its end. */
 void icetLayeredResetOverflow(void);

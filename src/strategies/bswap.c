@@ -27,12 +27,17 @@ void icetBswapRounds(IceTCompositeChain *chain,
                      int tag,
                      IceTSizeType *offset)
 {
+    const IceTBoolean last_stage = chain->last_stage;
     IceTInt round;
+    chain->last_stage = ICET_FALSE;
     for (round = 0; round < num_rounds; round++) {
         IceTInt bit = (IceTInt)1 << round;
         IceTInt pair[2];
         pair[0] = ranks[my_pos & ~bit];   /* front half of the pair */
         pair[1] = ranks[my_pos | bit];
+        if (last_stage && round == num_rounds - 1) {
+            icetChainLastStage(chain);
+        }
         icetStrategyExchangeParts(chain, pair, 2, (my_pos & bit) ? 1 : 0,
                                   eventual_parts >> round, tag + round,
                                   offset);
@@ -77,6 +82,7 @@ icetBswapCompose(const IceTInt *compose_group,
     icetChainInit(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
                   icetStrategyMaybeInterlace(input_image, main_size,
                                              &interlaced));
+    if (group_size == main_size) icetChainLastStage(&chain);
     icetBswapRounds(&chain, compose_group + sub_start, sub_bits, my_pos,
                     main_size, ICET_BSWAP_TAG, &offset);
 
@@ -91,6 +97,10 @@ icetBswapCompose(const IceTInt *compose_group,
             if (!(group_size & ((IceTInt)1 << bits))) continue;
             sender = icetStrategyBitReverse(partition >> (main_bits - bits),
                                             bits);
+            /* The smallest subgroup's part is the last merge. */
+            if (((IceTInt)1 << bits) == (group_size & -group_size)) {
+                icetChainBlendNext(&chain);
+            }
             icetChainAddBack(&chain, icetStrategyRecvImage(
                 ICET_SI_RECEIVE_BUF_A, chain.image,
                 compose_group[from_start + sender],

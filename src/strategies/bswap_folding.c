@@ -74,6 +74,7 @@ icetBswapFoldingCompose(const IceTInt *compose_group,
         swap_ranks[pos] = compose_group[pos < num_folded ? 2*pos
                                                          : pos + num_folded];
     }
+    icetChainLastStage(&chain);
     icetBswapRounds(&chain, swap_ranks, bits, my_pos, swap_size,
                     ICET_BSWAP_TAG, &offset);
 

@@ -30,6 +30,8 @@ void icetChainInit(IceTCompositeChain *chain,
     chain->pnames[1] = pb;
     chain->last = -1;
     chain->image = start;
+    chain->last_stage = ICET_FALSE;
+    chain->blend_next = ICET_FALSE;
 }
 
 /* Layered images (doc/layered.md) go through the same steps; only their
@@ -42,12 +44,43 @@ void icetStrategySetLayered(IceTBoolean layered)
     layered_invocation = layered;
 }
 
+static IceTBoolean blend_pieces = ICET_FALSE;
+
+void icetStrategySetBlendPieces(IceTBoolean blend)
+{
+    blend_pieces = blend;
+}
+
+void icetChainBlendNext(IceTCompositeChain *chain)
+{
+    chain->blend_next = ICET_TRUE;
+}
+
+void icetChainLastStage(IceTCompositeChain *chain)
+{
+    chain->last_stage = ICET_TRUE;
+}
+
 static void chainComposite(IceTCompositeChain *chain,
                            IceTSparseImage front,
                            IceTSparseImage back)
 {
     int next = (chain->last == 0) ? 1 : 0;
     IceTSparseImage dest;
+    if (chain->blend_next) {
+        chain->blend_next = ICET_FALSE;
+        if (blend_pieces && icetSparseImageIsLayered(front)
+            && icetSparseImageIsLayered(back)) {
+            /* Null when this frame cannot: then merged as usual. */
+            dest = icetSparseLayeredMergeBlendAlloc(front, back,
+                                                    chain->pnames[next]);
+            if (!icetSparseImageIsNull(dest)) {
+                chain->last = next;
+                chain->image = dest;
+                return;
+            }
+        }
+    }
     if (icetSparseImageIsLayered(front) || icetSparseImageIsLayered(back)) {
         dest = icetCompressedCompressedCompositeAlloc(front, back,
                                                       chain->pnames[next]);
@@ -245,7 +278,10 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
     IceTSparseImage own;
     IceTCompositeChain behind;
     IceTBoolean have_behind = ICET_FALSE;
+    const IceTBoolean last_stage = chain->last_stage;
     IceTInt step;
+
+    chain->last_stage = ICET_FALSE;
 
     if (!icetStrategySplit(chain->image, *offset, k, eventual_parts,
                            &parts, &offsets)) {
@@ -276,6 +312,11 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
         IceTSparseImage received = icetStrategySendRecvImage(
             parts[to], ranks[to], pname, own, ranks[from], tag);
         if (from < my_index) {
+            /* The last image in front is the last merge unless some
+             * arrived behind. */
+            if (last_stage && step == k - 1 && !have_behind) {
+                icetChainBlendNext(chain);
+            }
             icetChainAddFront(chain, received);
         } else if (!have_behind) {
             icetChainInit(&behind, ICET_SI_BEHIND_BUF_A,
@@ -286,11 +327,23 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
         }
     }
     if (have_behind) {
+        if (last_stage) icetChainBlendNext(chain);
         icetChainAddBack(chain, behind.image);
     }
 }
 
 /* ---- Results ---------------------------------------------------------- */
+
+IceTImage icetStrategyCollectImage(IceTEnum pname,
+                                   IceTSizeType width,
+                                   IceTSizeType height,
+                                   IceTBoolean layered)
+{
+    IceTImage image = icetGetStateBufferImage(pname, width, height);
+    /* (Layered sparse images exist in BLEND mode only.) */
+    if (layered) icetImageAdjustForOutput(image);
+    return image;
+}
 
 IceTSparseImage icetStrategyEmptyPiece(void)
 {

@@ -68,6 +68,8 @@ typedef struct {
     IceTEnum pnames[2];
     int last;               /* index into pnames written last, -1 if none */
     IceTSparseImage image;  /* the running result */
+    IceTBoolean last_stage; /* see icetChainLastStage */
+    IceTBoolean blend_next; /* see icetChainBlendNext */
 } IceTCompositeChain;
 
 /* start must not live in pa or pb (the input, a part, a received image). */
@@ -79,6 +81,20 @@ void icetChainInit(IceTCompositeChain *chain,
 void icetChainAddFront(IceTCompositeChain *chain, IceTSparseImage front);
 /* chain = chain over back. */
 void icetChainAddBack(IceTCompositeChain *chain, IceTSparseImage back);
+
+/* Layered pieces blended as they are made.  A piece is blended (its
+ * fragments, back to front) once all of its fragments are on its rank,
+ * which happens at its last merge.  When the caller of a single-image
+ * strategy will blend the pieces anyway before using them
+ * (icetSingleImageCollect), icetStrategySetBlendPieces(ICET_TRUE) lets
+ * that last merge blend in the same pass (icetSparseLayeredMergeBlendAlloc,
+ * same bits): the piece comes out classic.  The strategies say which
+ * merge is the last: icetChainBlendNext before it, or icetChainLastStage
+ * before the exchange or reduction (icetStrategyExchangeParts,
+ * icetTreeReduce) whose last merge it is.  Classic images ignore both. */
+void icetStrategySetBlendPieces(IceTBoolean blend);
+void icetChainBlendNext(IceTCompositeChain *chain);
+void icetChainLastStage(IceTCompositeChain *chain);
 
 /* Whether the current single-image invocation composites layered images
  * (set around each one by icetInvokeSingleImageStrategy): empty and
@@ -122,7 +138,7 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
  * others with the group (member t is ranks[t] and keeps part t) and
  * composites the k images of the kept part in member order into chain.
  * *offset is the pixel offset of the chain's image, updated to the kept
- * part's. */
+ * part's.  After icetChainLastStage, its last merge is the piece's last. */
 void icetStrategyExchangeParts(IceTCompositeChain *chain,
                                const IceTInt *ranks,
                                IceTInt k,
@@ -132,6 +148,16 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
                                IceTSizeType *offset);
 
 /* ---- Results ---------------------------------------------------------- */
+
+/* The state buffer image a tile's pieces are collected into.  Pieces of
+ * a layered frame (layered: the tile's input image is) are blended
+ * without depth under ICET_COMPOSITE_ONE_BUFFER, and the output drops
+ * depth then (icetImageAdjustForOutput): the image has none from the
+ * start, so no depth buffer is filled that nobody reads. */
+IceTImage icetStrategyCollectImage(IceTEnum pname,
+                                   IceTSizeType width,
+                                   IceTSizeType height,
+                                   IceTBoolean layered);
 
 /* A sparse image of 0 pixels, for ranks that end without a piece. */
 IceTSparseImage icetStrategyEmptyPiece(void);
@@ -202,7 +228,8 @@ void icetRadixkrCompose(const IceTInt *compose_group, IceTInt group_size,
 
 /* The rounds of binary swap over 2^num_rounds ranks (bswap.c): ranks[i]
  * is the rank at position i; this rank is at my_pos.  Leaves partition
- * bitreverse(my_pos) of eventual_parts' first 2^num_rounds in chain. */
+ * bitreverse(my_pos) of eventual_parts' first 2^num_rounds in chain.
+ * After icetChainLastStage, its last round is. */
 void icetBswapRounds(IceTCompositeChain *chain,
                      const IceTInt *ranks,
                      IceTInt num_rounds,
@@ -214,7 +241,8 @@ void icetBswapRounds(IceTCompositeChain *chain,
 /* Binary-tree reduction of whole images (tree.c): ranks[0..count-1] hold
  * images of the same pixels in visibility order; afterwards
  * ranks[root_pos] holds their composite in chain.  Returns ICET_TRUE on
- * the rank holding the result. */
+ * the rank holding the result.  After icetChainLastStage, the root's
+ * merge at the top of the tree is its last. */
 IceTBoolean icetTreeReduce(IceTCompositeChain *chain,
                            const IceTInt *ranks,
                            IceTInt count,

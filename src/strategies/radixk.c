@@ -131,6 +131,9 @@ icetRadixkCompose(const IceTInt *compose_group,
         for (t = 0; t < k; t++) {
             ranks[t] = compose_group[base + t*stride];
         }
+        if (round == plan.num_rounds - 1 && plan.reduce_count == 1) {
+            icetChainLastStage(&chain);
+        }
         /* stride is the product of the factors used so far. */
         icetStrategyExchangeParts(&chain, ranks, k, digit,
                                   plan.num_partitions/stride,
@@ -144,6 +147,7 @@ icetRadixkCompose(const IceTInt *compose_group,
         for (t = 0; t < plan.reduce_count; t++) {
             ranks[t] = compose_group[first + t*plan.num_partitions];
         }
+        icetChainLastStage(&chain);
         if (!icetTreeReduce(&chain, ranks, plan.reduce_count,
                             me/plan.num_partitions, 0,
                             ICET_RADIXK_TAIL_TAG)) {

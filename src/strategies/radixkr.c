@@ -160,6 +160,9 @@ icetRadixkrCompose(const IceTInt *compose_group,
 
         /* Trade parts within my block of k. */
         t = pos % k;
+        if (round == plan.num_rounds - 1 && plan.reduce_count <= 1) {
+            icetChainLastStage(&chain);
+        }
         icetStrategyExchangeParts(&chain, set + (pos - t), k, t, eventual,
                                   ICET_RADIXKR_TAG + round, &offset);
         partition = partition*k + t;
@@ -169,11 +172,13 @@ icetRadixkrCompose(const IceTInt *compose_group,
         pos /= k;
     }
 
-    if (m > 1 && !icetTreeReduce(&chain, set, m, pos, 0,
-                                 ICET_RADIXKR_TAIL_TAG)) {
-        *result_image = icetStrategyEmptyPiece();
-        *piece_offset = 0;
-        return;
+    if (m > 1) {
+        icetChainLastStage(&chain);
+        if (!icetTreeReduce(&chain, set, m, pos, 0, ICET_RADIXKR_TAIL_TAG)) {
+            *result_image = icetStrategyEmptyPiece();
+            *piece_offset = 0;
+            return;
+        }
     }
 
     *result_image = chain.image;

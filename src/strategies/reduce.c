@@ -421,14 +421,19 @@ static IceTImage compose_group(const reduce_plan *p, IceTInt tile,
     IceTImage image = icetImageNull();
 
     icetGetEnumv(ICET_SINGLE_IMAGE_STRATEGY, &si_strategy);
+    /* Collected pieces are blended first: their last merges may blend
+     * (common.h). */
+    icetStrategySetBlendPieces(collect);
     icetInvokeSingleImageStrategy(si_strategy, group, size, dest, input,
                                   &piece, &offset);
+    icetStrategySetBlendPieces(ICET_FALSE);
     if (icetSparseImageIsNull(piece)) piece = icetStrategyEmptyPiece();
     num_pixels = icetSparseImageGetNumPixels(piece);
 
     if (collect) {
         if (rank == display) {
-            image = icetGetStateBufferImage(REDUCE_RESULT_BUF, width, height);
+            image = icetStrategyCollectImage(REDUCE_RESULT_BUF, width, height,
+                                             icetSparseImageIsLayered(input));
         }
         icetSingleImageCollect(group, size, dest, piece, offset, image);
         if (rank == display && !icetImageIsNull(image)) {

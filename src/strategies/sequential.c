@@ -89,15 +89,20 @@ IceTImage icetSequentialCompose(void)
                            (int)tile);
             return icetImageNull();
         }
+        /* Collected pieces are blended first: their last merges may
+         * blend (common.h). */
+        icetStrategySetBlendPieces(collect);
         icetInvokeSingleImageStrategy(si_strategy, group, rank_count, dest,
                                       input, &piece, &offset);
+        icetStrategySetBlendPieces(ICET_FALSE);
         num_pixels = icetSparseImageGetNumPixels(piece);
 
         if (collect) {
             IceTImage tile_image = icetImageNull();
             if (rank == display) {
-                tile_image = icetGetStateBufferImage(SEQUENTIAL_RESULT_BUF,
-                                                     width, height);
+                tile_image = icetStrategyCollectImage(
+                    SEQUENTIAL_RESULT_BUF, width, height,
+                    icetSparseImageIsLayered(input));
             }
             icetSingleImageCollect(group, rank_count, dest, piece, offset,
                                    tile_image);

@@ -31,6 +31,9 @@ IceTBoolean icetTreeReduce(IceTCompositeChain *chain,
 {
     IceTInt span;   /* size of the half blocks merged at this level */
     int level = 0;
+    const IceTBoolean last_stage = chain->last_stage;
+
+    chain->last_stage = ICET_FALSE;
 
     for (span = 1; span < count; span *= 2, level++) {
         IceTInt start = my_pos - my_pos%(2*span);
@@ -57,6 +60,10 @@ IceTBoolean icetTreeReduce(IceTCompositeChain *chain,
             IceTSparseImage received = icetStrategyRecvImage(
                 ICET_SI_RECEIVE_BUF_A, chain->image, ranks[sender],
                 tag + level);
+            /* The top level's merge is the root's last. */
+            if (last_stage && span >= count - span) {
+                icetChainBlendNext(chain);
+            }
             if (my_pos == front_holder) {
                 icetChainAddBack(chain, received);
             } else {
@@ -81,6 +88,7 @@ icetTreeCompose(const IceTInt *compose_group,
 
     icetChainInit(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
                   input_image);
+    icetChainLastStage(&chain);
     *piece_offset = 0;
     if (icetTreeReduce(&chain, compose_group, group_size, me, image_dest,
                        ICET_TREE_TAG)) {
