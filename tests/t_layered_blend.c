@@ -7,6 +7,9 @@
  *    ICET_COMPOSITE_ONE_BUFFER), over zero and coloured backgrounds, for
  *    random images with empty pixels, 1 and 3 layers and merges of them;
  *  - its bytes for a hand-computed 3-pixel image;
+ *  - icetSparseLayeredMergeBlendAlloc (a piece's last merge, blended in
+ *    the same pass) decompresses to the bits of the merge, in either
+ *    argument order, and declines where it must;
  *  - merges with the per-pixel overflow test off give the bytes of merges
  *    with it on when the counts fit, and with it on an overflowing pixel
  *    keeps its front-most IceTLayerCount fragments and is noted. */
@@ -122,6 +125,52 @@ static void check_same_decode(IceTSparseImage layered, IceTEnum format,
     }
 }
 
+/* The one-pass merge and blend of a and b (either order) decompresses
+ * to the bits of their merge; it declines (null, no error) while merges
+ * test for overflow and when the background fills empty pixels. */
+static void check_merge_blend(IceTSparseImage a, IceTSparseImage b,
+                              IceTSparseImage merged, IceTEnum format,
+                              int colored, int one_buffer, const char *what)
+{
+    const size_t cb = format == ICET_IMAGE_COLOR_RGBA_UBYTE ? 4 : 16;
+    IceTImage want = su_image(W, H), got = su_image(W, H);
+    IceTSparseImage fused;
+    int order;
+    fused = icetSparseLayeredMergeBlendAlloc(a, b, ICET_STRATEGY_BUFFER_5);
+    TH_CHECK(icetSparseImageIsNull(fused),
+             "%s: blended although merges test for overflow", what);
+    icetLayeredSetOverflowCheck(ICET_FALSE);
+    icetDecompressImage(merged, want);
+    for (order = 0; order < 2; order++) {
+        fused = icetSparseLayeredMergeBlendAlloc(order ? b : a, order ? a : b,
+                                                 ICET_STRATEGY_BUFFER_5);
+        TH_CHECK_NO_ICET_ERROR();
+        if (colored) {
+            TH_CHECK(icetSparseImageIsNull(fused), "%s: blended although"
+                     " empty pixels need the background", what);
+            continue;
+        }
+        if (!TH_CHECK(!icetSparseImageIsNull(fused), "%s: null", what)
+            || !TH_CHECK(!icetSparseImageIsLayered(fused), "%s: layered",
+                         what)) {
+            continue;
+        }
+        TH_CHECK_INT(icetSparseImageGetDepthFormat(fused),
+                     one_buffer ? ICET_IMAGE_DEPTH_NONE
+                                : ICET_IMAGE_DEPTH_FLOAT);
+        icetClearImage(got);
+        icetDecompressImage(fused, got);
+        TH_CHECK_NO_ICET_ERROR();
+        TH_CHECK_BYTES(icetImageGetColorConstVoid(got, NULL),
+                       icetImageGetColorConstVoid(want, NULL), cb*W*H);
+        if (!one_buffer) {
+            TH_CHECK_BYTES(icetImageGetDepthcf(got),
+                           icetImageGetDepthcf(want), 4*W*H);
+        }
+    }
+    icetLayeredSetOverflowCheck(ICET_TRUE);
+}
+
 static void random_images(IceTEnum format, int colored, int one_buffer)
 {
     static const IceTFloat zero[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
@@ -156,6 +205,10 @@ static void random_images(IceTEnum format, int colored, int one_buffer)
                 sa, sb, ICET_STRATEGY_BUFFER_4);
             sprintf(what, "%d layers merged, seed %d", layers, s);
             check_same_decode(merged, format, one_buffer, what);
+            sprintf(what, "%d layers merged and blended, seed %d", layers,
+                    s);
+            check_merge_blend(sa, sb, merged, format, colored, one_buffer,
+                              what);
         }
     }
     su_end();
