@@ -366,7 +366,9 @@ IceTSparseImage icetStrategyMaybeInterlace(IceTSparseImage image,
 {
     IceTSparseImage out;
     *interlaced = ICET_FALSE;
-    if (eventual_parts < 2 || !icetIsEnabled(ICET_INTERLACE_IMAGES)) {
+    /* Two parts interlace to the same order (block 1 stays block 1, the
+     * bit reversal of one bit): nothing to copy. */
+    if (eventual_parts <= 2 || !icetIsEnabled(ICET_INTERLACE_IMAGES)) {
         return image;
     }
     if (icetSparseImageIsLayered(image)) {

@@ -165,7 +165,8 @@ IceTSparseImage icetStrategyEmptyPiece(void);
 IceTSparseImage icetStrategyClearedImage(IceTSizeType width,
                                          IceTSizeType height);
 /* Interlaces image for eventual_parts final partitions if
- * ICET_INTERLACE_IMAGES is on and eventual_parts > 1; else returns it. */
+ * ICET_INTERLACE_IMAGES is on and eventual_parts > 2 (two parts keep
+ * their order); else returns it. */
 IceTSparseImage icetStrategyMaybeInterlace(IceTSparseImage image,
                                            IceTInt eventual_parts,
                                            IceTBoolean *interlaced);
