@@ -260,9 +260,19 @@ static void *receive_payload(IceTEnum buf_pname, int src, int tag,
         if (size > max_bytes) refuse(size, max_bytes, src, fn);
         return NULL;
     }
-    for (offset = 0; offset < size; offset += length) {
-        length = size - offset < piece ? size - offset : piece;
-        icetCommRecv(buf + offset, length, ICET_BYTE, src, tag);
+    if (size > piece) {
+        /* Every chunk's receive posted at once (they match in order), so
+         * the transfers overlap instead of waiting on each other. */
+        IceTCommRequest requests[ICET_COMM_SIZED_MAX_REQUESTS];
+        int n = 0;
+        for (offset = 0; offset < size; offset += length) {
+            length = size - offset < piece ? size - offset : piece;
+            requests[n++] = icetCommIrecv(buf + offset, length, ICET_BYTE,
+                                          src, tag);
+        }
+        icetCommWaitall(n, requests);
+    } else if (size > 0) {
+        icetCommRecv(buf, size, ICET_BYTE, src, tag);
     }
     *num_bytes = size;
     return buf;
