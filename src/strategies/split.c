@@ -350,12 +350,16 @@ static IceTSparseImage composite_piece(const split_frame *f,
     const IceTInt tile = f->my_tile;
     IceTSizeType width, height;
     IceTCompositeChain chain;
-    IceTInt from, received = 0, count = 0;
+    IceTInt from, received = 0, count = 0, contributors = 0, seen = 0;
 
     piece_dims(f, tile, f->my_piece, &width, &height);
     for (from = 0; from < f->t.num_proc; from++) {
+        if (f->t.masks[from*f->t.num_tiles + tile]) contributors++;
+    }
+    for (from = 0; from < f->t.num_proc; from++) {
         IceTSparseImage image;
         if (!f->t.masks[from*f->t.num_tiles + tile]) continue;
+        seen++;
         if (from == f->t.rank) {
             image = own;
         } else {
@@ -369,6 +373,8 @@ static IceTSparseImage composite_piece(const split_frame *f,
         if (count++ == 0) {
             icetChainInit(&chain, SPLIT_CHAIN_BUF_A, SPLIT_CHAIN_BUF_B, image);
         } else {
+            /* The last contributor's image completes the piece. */
+            if (seen == contributors) icetChainBlendNext(&chain);
             icetChainAddBack(&chain, image);
         }
     }
@@ -474,7 +480,11 @@ IceTImage icetSplitCompose(void)
         const IceTInt owned = f.my_tile;
         const IceTSizeType pixels = tile_pixels(&f, owned);
         const IceTInt n = f.num_pieces[owned];
+        /* Collected pieces are blended first: the last merge may
+         * blend (common.h). */
+        icetStrategySetBlendPieces(collect);
         piece = composite_piece(&f, own);
+        icetStrategySetBlendPieces(ICET_FALSE);
         if (!collect) {
             result = icetGetStateBufferImage(SPLIT_RESULT_BUF,
                                              f.t.viewports[4*owned + 2],
@@ -506,7 +516,8 @@ IceTImage icetSplitCompose(void)
         && (collect || f.num_pieces[tile] == 0) && icetImageIsNull(result)) {
         const IceTInt width = f.t.viewports[4*tile + 2];
         const IceTInt height = f.t.viewports[4*tile + 3];
-        result = icetGetStateBufferImage(SPLIT_RESULT_BUF, width, height);
+        result = icetStrategyCollectImage(SPLIT_RESULT_BUF, width, height,
+                                          f.t.layered);
         if (!icetImageIsNull(result)) {
             assemble_tile(&f, tile, piece, result, correct);
             icetTileSetValidPixels(tile, 0, width*height);
