@@ -462,32 +462,27 @@ static IceTImage compose_group(const reduce_plan *p, IceTInt tile,
 IceTImage icetReduceCompose(void)
 {
     reduce_plan plan;
-    const IceTBoolean *masks;
-    IceTInt total_images = 0, rank = 0, displayed = -1, tile;
+    IceTTileFrame f;
+    IceTInt total_images = 0, tile;
     IceTBoolean collect = icetIsEnabled(ICET_COLLECT_IMAGES);
-    IceTBoolean correct = ICET_FALSE;
-    IceTBoolean layered = icetTileFrameLayered();
     IceTSparseImage input;
 
-    icetTileSetValidPixels(-1, 0, 0);
-    masks = icetStrategyAllTileMasks();
-    if (masks == NULL) return icetImageNull();
-    icetGetIntegerv(ICET_NUM_TILES, &plan.num_tiles);
-    icetGetIntegerv(ICET_NUM_PROCESSES, &plan.num_proc);
+    if (!icetTileFrameBegin(&f)) return icetImageNull();
     icetGetIntegerv(ICET_TOTAL_IMAGE_COUNT, &total_images);
-    icetGetIntegerv(ICET_RANK, &rank);
-    icetGetIntegerv(ICET_TILE_DISPLAYED, &displayed);
-    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
-    plan.display = icetUnsafeStateGetInteger(ICET_DISPLAY_NODES);
-    if (plan.display == NULL || !make_plan(&plan, masks, total_images)) {
+    plan.num_tiles = f.num_tiles;
+    plan.num_proc = f.num_proc;
+    plan.display = f.display_nodes;
+    if (plan.display == NULL || !make_plan(&plan, f.masks, total_images)) {
         return icetImageNull();
     }
 
-    input = distribute(&plan, masks, rank, layered);
-    tile = plan.rank_tile[rank];
+    input = distribute(&plan, f.masks, f.rank, f.layered);
+    tile = plan.rank_tile[f.rank];
     if (tile >= 0) {
-        return compose_group(&plan, tile, rank, input, collect, correct);
+        return compose_group(&plan, tile, f.rank, input, collect, f.correct);
     }
-    if (displayed >= 0) return background_tile(displayed, correct, layered);
+    if (f.displayed >= 0) {
+        return background_tile(f.displayed, f.correct, f.layered);
+    }
     return icetImageNull();
 }

@@ -32,7 +32,7 @@
  * messages (IceTDevCommunication.h) since no receiver can bound them. */
 IceTBoolean icetTileFrameLayered(void);
 
-/* What DIRECT and SPLIT read of the frame before they start. */
+/* What the multi-tile strategies read of the frame before they start. */
 typedef struct {
     IceTInt num_tiles, num_proc, rank;
     IceTInt displayed;             /* tile this rank shows, or -1 */

@@ -273,31 +273,31 @@ static void run_trees(vtree_plan *p, held_image *held,
 IceTImage icetVtreeCompose(void)
 {
     vtree_plan plan;
+    IceTTileFrame f;
     const IceTBoolean *masks;
-    IceTInt total_images = 0, rank = 0, displayed = -1, tile;
-    IceTBoolean correct = ICET_FALSE;
+    IceTInt total_images = 0, rank, displayed, tile;
+    IceTBoolean correct;
     IceTBoolean broken = ICET_FALSE;
     IceTBoolean render_empty = icetIsEnabled(ICET_RENDER_EMPTY_IMAGES);
     held_image *held;
     IceTByte *spare = NULL;
     IceTImage result;
 
-    icetTileSetValidPixels(-1, 0, 0);
-    masks = icetStrategyAllTileMasks();
-    if (masks == NULL) return icetImageNull();
-    icetGetIntegerv(ICET_NUM_TILES, &plan.num_tiles);
-    icetGetIntegerv(ICET_NUM_PROCESSES, &plan.num_proc);
+    if (!icetTileFrameBegin(&f)) return icetImageNull();
+    masks = f.masks;
+    rank = f.rank;
+    displayed = f.displayed;
+    correct = f.correct;
     icetGetIntegerv(ICET_TOTAL_IMAGE_COUNT, &total_images);
-    icetGetIntegerv(ICET_RANK, &rank);
-    icetGetIntegerv(ICET_TILE_DISPLAYED, &displayed);
-    icetGetBooleanv(ICET_NEED_BACKGROUND_CORRECTION, &correct);
-    plan.viewports = icetUnsafeStateGetInteger(ICET_TILE_VIEWPORTS);
+    plan.num_tiles = f.num_tiles;
+    plan.num_proc = f.num_proc;
+    plan.viewports = f.viewports;
     if (plan.viewports == NULL
         || !make_plan(&plan, masks, total_images, rank)) {
         return icetImageNull();
     }
 
-    plan.layered = icetTileFrameLayered();
+    plan.layered = f.layered;
     held = icetGetStateBuffer(VTREE_HELD_BUF,
         (IceTSizeType)(sizeof(held_image)*(size_t)plan.num_tiles));
     if (held == NULL) {
