@@ -96,21 +96,6 @@
         }                                                                    \
     } while (0)
 
-/* Colour (and depth) of the active record at pos. */
-#define ICETD_PUT_RECORD_()                                                  \
-    do {                                                                     \
-        ICETD_PUT_COLOR(color_out, pos);                                     \
-        color_out += (ICETD_COLOR_BYTES);                                    \
-        if ((ICETD_DEPTH_BYTES) != 0) {                                      \
-            /* A record with depth implies an image with depth. */          \
-            memcpy(depth_out, pos + (ICETD_COLOR_BYTES), 4);                 \
-            depth_out += 4;                                                  \
-        } else if (ICETD_HAS_PUT_DEPTH_ && depth_out != NULL) {              \
-            ICETD_PUT_DEPTH(depth_out, pos);                                 \
-            depth_out += 4;                                                  \
-        }                                                                    \
-    } while (0)
-
 static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
                                    const IceTByte *runs_end,
                                    IceTSizeType num_pixels,
