@@ -120,21 +120,27 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
     return 1;
 }
 
+/* The hooks every layered encoding shares: a run header ends with the
+ * run's fragment total, a record starts with its count (for one layer the
+ * count is the constant 1 its fragment counter returns). */
+#define ICET_LAYERED_RUN_EXTRA_(p, fragments) \
+    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICET_LAYERED_WRITE_COUNT_(out, n)                                    \
+    do {                                                                     \
+        icetStoreLayerCount((out), (n));                                     \
+        (out) += ICET_LAYER_COUNT_BYTES;                                     \
+    } while (0)
+
 #define ICETC_FUNCTION        icetCompressLayeredUByte
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  (icet_layers > 0 && (cp)[3] != 0)
 #define ICETC_PIXEL_ELEMENTS  icet_layers
-#define ICETC_RUN_HEADER_BYTES 12
-#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
-    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
     ((n) = icetLayeredCount((cp), (dp), 4, 3, 0))
-#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
-    do {                                                                     \
-        icetStoreLayerCount((out), (n));                                     \
-        (out) += ICET_LAYER_COUNT_BYTES;                                     \
-    } while (0)
+#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFloat
@@ -143,16 +149,11 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
 #define ICETC_ACTIVE(cp, dp)  \
     (icet_layers > 0 && icetLoadF32((cp) + 12) != 0.0f)
 #define ICETC_PIXEL_ELEMENTS  icet_layers
-#define ICETC_RUN_HEADER_BYTES 12
-#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
-    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
     ((n) = icetLayeredCount((cp), (dp), 16, 12, 1))
-#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
-    do {                                                                     \
-        icetStoreLayerCount((out), (n));                                     \
-        (out) += ICET_LAYER_COUNT_BYTES;                                     \
-    } while (0)
+#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
 /* One layer (the common case): every active pixel has exactly one
@@ -169,30 +170,20 @@ static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp)
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
-#define ICETC_RUN_HEADER_BYTES 12
-#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
-    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne(dp))
-#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
-    do {                                                                     \
-        icetStoreLayerCount((out), 1);                                       \
-        (out) += ICET_LAYER_COUNT_BYTES;                                     \
-    } while (0)
+#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayered1Float
 #define ICETC_COLOR_BYTES     16
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
-#define ICETC_RUN_HEADER_BYTES 12
-#define ICETC_WRITE_RUN_EXTRA(p, fragments) \
-    icetStoreU32((p), (IceTUInt)(fragments))
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne(dp))
-#define ICETC_WRITE_FRAGMENT_COUNT(out, n)                                   \
-    do {                                                                     \
-        icetStoreLayerCount((out), 1);                                       \
-        (out) += ICET_LAYER_COUNT_BYTES;                                     \
-    } while (0)
+#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFrontUByte
@@ -208,6 +199,9 @@ static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp)
 #define ICETC_ACTIVE(cp, dp)  icetLayeredFrontActive((cp), (dp), 12, 1)
 #define ICETC_PIXEL_ELEMENTS  icet_layers
 #include "compress_body.h"
+
+#undef ICET_LAYERED_RUN_EXTRA_
+#undef ICET_LAYERED_WRITE_COUNT_
 
 /* Sorting the fragments of one pixel: only runs of equal depths move. */
 static void icetSortPixelFragments(IceTByte *first, IceTSizeType n,
