@@ -17,6 +17,7 @@
  *   ICETCC_SPLIT_NAME(x)  the ICETS_NAME of a split_body.h instantiation
  *                         for the same record format (its cursor, writer
  *                         and record-taking functions are used).
+ * and one of these two:
  *   ICETCC_MERGE(f, b, w) merges the record at front cursor f's pos with
  *                         the one at back cursor b's pos into writer w:
  *                         writes the result at w->out and advances f->pos,
@@ -25,11 +26,11 @@
  *                         Layered: the fragment lists merged by depth (the
  *                         hook also adds the fragments to w->frags and
  *                         takes them from f->frags_left, b->frags_left).
- * Optional:
  *   ICETCC_MERGE_STRETCH(f, b, w, k)  merges the next k records of both
  *                         cursors (all active) as k ICETCC_MERGEs would;
  *                         lets a hook keep its cursors in registers over a
  *                         stretch (default: the loop of ICETCC_MERGE).
+ * Optional:
  *   ICETCC_WRITER_NAME(x) the ICETS_NAME of the split_body.h instantiation
  *                         whose writer makes the output, when its records
  *                         are not the inputs' (default ICETCC_SPLIT_NAME).
@@ -47,8 +48,8 @@
 #ifndef ICETCC_SPLIT_NAME
 #error "cc_composite_body.h needs ICETCC_SPLIT_NAME"
 #endif
-#ifndef ICETCC_MERGE
-#error "cc_composite_body.h needs ICETCC_MERGE"
+#if !defined(ICETCC_MERGE) && !defined(ICETCC_MERGE_STRETCH)
+#error "cc_composite_body.h needs ICETCC_MERGE or ICETCC_MERGE_STRETCH"
 #endif
 #ifndef ICETCC_MERGE_STRETCH
 #define ICETCC_MERGE_STRETCH(f, b, w, k)                                     \

@@ -318,16 +318,12 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte
 #define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE(f, b, w) \
-    icetMergeFragmentStretch((f), (b), (w), 1, 4, 1)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeFragmentStretch((f), (b), (w), (k), 4, 1)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredFloat
 #define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE(f, b, w) \
-    icetMergeFragmentStretch((f), (b), (w), 1, 16, 1)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeFragmentStretch((f), (b), (w), (k), 16, 1)
 #include "cc_composite_body.h"
@@ -335,16 +331,12 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
 /* Without the overflow test, when the frame's layer counts rule it out. */
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByteFits
 #define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE(f, b, w) \
-    icetMergeFragmentStretch((f), (b), (w), 1, 4, 0)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeFragmentStretch((f), (b), (w), (k), 4, 0)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredFloatFits
 #define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE(f, b, w) \
-    icetMergeFragmentStretch((f), (b), (w), 1, 16, 0)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeFragmentStretch((f), (b), (w), (k), 16, 0)
 #include "cc_composite_body.h"

@@ -597,7 +597,6 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 #define ICETCC_FUNCTION        icetMergeBlendUByte
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
-#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 0, 0)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeBlendStretch((f), (b), (w), (k), 0, 0)
 #define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 0)
@@ -606,7 +605,6 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 #define ICETCC_FUNCTION        icetMergeBlendUByteDepth
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
-#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 0, 1)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeBlendStretch((f), (b), (w), (k), 0, 1)
 #define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 1)
@@ -615,7 +613,6 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 #define ICETCC_FUNCTION        icetMergeBlendFloat
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
-#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 1, 0)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeBlendStretch((f), (b), (w), (k), 1, 0)
 #define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 0)
@@ -624,7 +621,6 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 #define ICETCC_FUNCTION        icetMergeBlendFloatDepth
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
-#define ICETCC_MERGE(f, b, w)  icetMergeBlendStretch((f), (b), (w), 1, 1, 1)
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
     icetMergeBlendStretch((f), (b), (w), (k), 1, 1)
 #define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 1)
