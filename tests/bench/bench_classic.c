@@ -21,6 +21,8 @@
 
 #define _POSIX_C_SOURCE 200809L
 
+#include "../strategy_names.h"
+
 #include <IceT.h>
 #include <IceTMPI.h>
 
@@ -33,20 +35,6 @@
 #define NUM_BLOBS 4
 #define MAX_SIDE 8192
 
-typedef struct named_enum { const char *name; IceTEnum value; } named_enum;
-
-static const named_enum strategies[] = {
-    { "sequential", ICET_STRATEGY_SEQUENTIAL }, { "direct", ICET_STRATEGY_DIRECT },
-    { "split", ICET_STRATEGY_SPLIT }, { "reduce", ICET_STRATEGY_REDUCE },
-    { "vtree", ICET_STRATEGY_VTREE }, { NULL, 0 } };
-static const named_enum single_images[] = {
-    { "automatic", ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC },
-    { "bswap", ICET_SINGLE_IMAGE_STRATEGY_BSWAP },
-    { "bswap-folding", ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING },
-    { "tree", ICET_SINGLE_IMAGE_STRATEGY_TREE },
-    { "radixk", ICET_SINGLE_IMAGE_STRATEGY_RADIXK },
-    { "radixkr", ICET_SINGLE_IMAGE_STRATEGY_RADIXKR }, { NULL, 0 } };
-
 typedef struct options {
     int width, height, float_colour, blend, frames, warmup, quiet;
     const char *strategy, *single_image;
@@ -58,17 +46,6 @@ typedef struct blob { double cx, cy, ax, ay, z, rgb[3]; } blob;
 
 /* The timed variables, in table order; ICET_BYTES_SENT comes last. */
 enum { T_TOTAL, T_COMPRESS, T_INTERLACE, T_BLEND, T_COLLECT, T_BYTES, T_COUNT };
-
-static int lookup(const named_enum *table, const char *name, IceTEnum *value)
-{
-    for (; table->name != NULL; ++table) {
-        if (strcmp(table->name, name) == 0) {
-            if (value != NULL) *value = table->value;
-            return 0;
-        }
-    }
-    return -1;
-}
 
 static void usage(const char *program)
 {
@@ -121,11 +98,11 @@ static int parse_options(int argc, char **argv, options *opt)
             else return -1;
             break;
         case 't':
-            if (lookup(strategies, value, NULL)) return -1;
+            if (named_enum_lookup(icet_strategy_names(), value, NULL)) return -1;
             opt->strategy = value;
             break;
         case 'i':
-            if (lookup(single_images, value, NULL)) return -1;
+            if (named_enum_lookup(icet_single_image_names(), value, NULL)) return -1;
             opt->single_image = value;
             break;
         case 'n':
@@ -285,8 +262,9 @@ int main(int argc, char **argv)
         MPI_Finalize();
         return 2;
     }
-    lookup(strategies, opt.strategy, &strategy);
-    lookup(single_images, opt.single_image, &single_image);
+    named_enum_lookup(icet_strategy_names(), opt.strategy, &strategy);
+    named_enum_lookup(icet_single_image_names(), opt.single_image,
+                      &single_image);
 
     num = (size_t)opt.width*(size_t)opt.height;
     colour = malloc(num*(opt.float_colour ? 16u : 4u));

@@ -4,6 +4,7 @@
  *
  *   mpiexec -n 2 layered_bench [-w 1920] [-h 1080] [-layers 1] [-frames 10]
  *                              [-si radixk|bswap|tree|radixkr|folding|auto]
+ *                              (or any name of tests/strategy_names.h)
  *
  * Every pixel of every rank is active (the dearest case for both): the
  * classic image has one fragment of alpha 1/2 per pixel, the layered one
@@ -12,6 +13,8 @@
  * the median over the frames is printed (LAYERED_BENCH_PHASES=1 adds the
  * median of each phase's slowest rank).
  */
+
+#include "../strategy_names.h"
 
 #include <IceT.h>
 #include <IceTMPI.h>
@@ -89,16 +92,16 @@ static double time_frames(int frames, int layered, int layers,
     return median;
 }
 
+/* The names of strategy_names.h, "folding" and "auto"; radix-k else. */
 static IceTEnum parse_si(const char *name)
 {
-    if (strcmp(name, "bswap") == 0) return ICET_SINGLE_IMAGE_STRATEGY_BSWAP;
-    if (strcmp(name, "tree") == 0) return ICET_SINGLE_IMAGE_STRATEGY_TREE;
-    if (strcmp(name, "radixkr") == 0) return ICET_SINGLE_IMAGE_STRATEGY_RADIXKR;
+    IceTEnum si = ICET_SINGLE_IMAGE_STRATEGY_RADIXK;
     if (strcmp(name, "folding") == 0) {
         return ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING;
     }
     if (strcmp(name, "auto") == 0) return ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC;
-    return ICET_SINGLE_IMAGE_STRATEGY_RADIXK;
+    named_enum_lookup(icet_single_image_names(), name, &si);
+    return si;
 }
 
 int main(int argc, char **argv)

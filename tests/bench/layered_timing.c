@@ -127,7 +127,7 @@ static void time_view(run *r, const options *o, const frame_input *in,
                       size_t pixels, int rank)
 {
     int f;
-    icetSingleImageStrategy(ts_single_images[o->si[r->si]].value);
+    icetSingleImageStrategy(icet_single_image_names()[o->si[r->si]].value);
     icetSetColorFormat(r->ubyte ? ICET_IMAGE_COLOR_RGBA_UBYTE
                                 : ICET_IMAGE_COLOR_RGBA_FLOAT);
     /* Layered fragments carry depth and merge in any rank order; the
@@ -183,7 +183,7 @@ static void print_row(const options *o, const config_info *c, const run *r,
 {
     const double ms = 1000.0, n = r->frames > 0 ? r->frames : 1;
     const double mean = r->sum[T_TOTAL]/n;
-    const char *si = ts_single_images[o->si[r->si]].name;
+    const char *si = icet_single_image_names()[o->si[r->si]].name;
     const char *method = r->layered ? "layered" : "classic";
     const char *fmt = r->ubyte ? "ubyte" : "float";
     double sd = 0.0, ratio = classic_total > 0.0 ? mean/classic_total : 0.0;

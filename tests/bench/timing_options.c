@@ -7,14 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-const named_enum ts_single_images[] = {
-    { "automatic", ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC },
-    { "bswap", ICET_SINGLE_IMAGE_STRATEGY_BSWAP },
-    { "bswap-folding", ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING },
-    { "tree", ICET_SINGLE_IMAGE_STRATEGY_TREE },
-    { "radixk", ICET_SINGLE_IMAGE_STRATEGY_RADIXK },
-    { "radixkr", ICET_SINGLE_IMAGE_STRATEGY_RADIXKR }, { NULL, 0 } };
-
 static int parse_int_list(const char *s, int *out, int lo)
 {
     int n = 0;
@@ -51,8 +43,9 @@ static int parse_names(const char *s, int *out)
     strcpy(buf, s);
     for (tok = strtok_r(buf, ",", &save); tok && n < MAX_LIST;
          tok = strtok_r(NULL, ",", &save)) {
-        for (k = 0; ts_single_images[k].name && strcmp(ts_single_images[k].name, tok); k++) {}
-        if (!ts_single_images[k].name) return -1;
+        const named_enum *names = icet_single_image_names();
+        for (k = 0; names[k].name && strcmp(names[k].name, tok); k++) {}
+        if (!names[k].name) return -1;
         out[n++] = k;
     }
     return n > 0 ? n : -1;

@@ -3,6 +3,8 @@
 #ifndef TIMING_OPTIONS_H
 #define TIMING_OPTIONS_H
 
+#include "../strategy_names.h"
+
 #include <IceT.h>
 
 #include <stddef.h>
@@ -12,10 +14,7 @@
 /* Layer modes of -layers: the tight count plus pad >= 0, or one per block. */
 #define PAD_BLOCKS (-1)
 
-typedef struct named_enum { const char *name; IceTEnum value; } named_enum;
-
-/* Names of the single-image strategies; options.si[] index this table. */
-extern const named_enum ts_single_images[];
+/* options.si[] index the single-image names of strategy_names.h. */
 
 typedef struct options {
     int width, height, vol[3], views, repeat, warmup, threads, accuracy, quiet;

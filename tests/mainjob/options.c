@@ -1,5 +1,6 @@
 /* options.c - the main job's command line, file names and render keys. */
 #include "mainjob.h"
+#include "../strategy_names.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -7,40 +8,14 @@
 #include <string.h>
 #include <sys/stat.h>
 
-typedef struct named_enum { const char *name; IceTEnum value; } named_enum;
-
-static const named_enum strategies[] = {
-    {"sequential", ICET_STRATEGY_SEQUENTIAL}, {"direct", ICET_STRATEGY_DIRECT},
-    {"split", ICET_STRATEGY_SPLIT}, {"reduce", ICET_STRATEGY_REDUCE},
-    {"vtree", ICET_STRATEGY_VTREE}, {NULL, 0}};
-static const named_enum single_images[] = {
-    {"automatic", ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC},
-    {"bswap", ICET_SINGLE_IMAGE_STRATEGY_BSWAP},
-    {"bswap-folding", ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING},
-    {"tree", ICET_SINGLE_IMAGE_STRATEGY_TREE},
-    {"radixk", ICET_SINGLE_IMAGE_STRATEGY_RADIXK},
-    {"radixkr", ICET_SINGLE_IMAGE_STRATEGY_RADIXKR}, {NULL, 0}};
-
-static int lookup(const named_enum *table, const char *name, IceTEnum *value)
+const char *mj_strategy_name(IceTEnum strategy)
 {
-    for (; table->name; table++) {
-        if (!strcmp(table->name, name)) {
-            *value = table->value;
-            return 0;
-        }
-    }
-    return -1;
+    return named_enum_name(icet_strategy_names(), strategy);
 }
-
-static const char *name_of(const named_enum *table, IceTEnum value)
+const char *mj_single_image_name(IceTEnum strategy)
 {
-    for (; table->name; table++)
-        if (table->value == value) return table->name;
-    return "?";
+    return named_enum_name(icet_single_image_names(), strategy);
 }
-
-const char *mj_strategy_name(IceTEnum strategy) { return name_of(strategies, strategy); }
-const char *mj_single_image_name(IceTEnum strategy) { return name_of(single_images, strategy); }
 
 void mj_usage(const char *program)
 {
@@ -146,9 +121,9 @@ static int take(mj_options *o, const char *a, const char *v)
         o->seed = strtoull(v, &end, 10);
         return end == v || *end ? -1 : 0;
     }
-    if (!strcmp(a, "t") || !strcmp(a, "strategy")) return lookup(strategies, v, &o->strategy);
+    if (!strcmp(a, "t") || !strcmp(a, "strategy")) return named_enum_lookup(icet_strategy_names(), v, &o->strategy);
     if (!strcmp(a, "i") || !strcmp(a, "single"))
-        return lookup(single_images, v, &o->single_image);
+        return named_enum_lookup(icet_single_image_names(), v, &o->single_image);
     if (!strcmp(a, "f") || !strcmp(a, "format")) {
         if (!strcmp(v, "float")) o->float_colour = 1;
         else if (!strcmp(v, "ubyte")) o->float_colour = 0;
