@@ -61,6 +61,12 @@ function classic(s, r, f, what,    i, k, n, sum, parts) {
     }
     return n ? sum / n : "NaN"
 }
+# The classic row measured beside layered row k (layers field L).
+function classic_row(k, L,    c) {
+    c = k; sub(SUBSEP "layered" SUBSEP, SUBSEP "classic" SUBSEP, c)
+    sub(SUBSEP L SUBSEP, SUBSEP "-" SUBSEP, c)
+    return c
+}
 function find(s, r, b, m, f, L,    i, parts) {
     for (i = 1; i <= nrows; i++) {
         split(rows[i], parts, SUBSEP)
@@ -101,8 +107,7 @@ END {
         for (i = 1; i <= nrows; i++) {
             split(rows[i], p, SUBSEP)
             if (p[4] != "layered") continue
-            c = rows[i]; sub(SUBSEP "layered" SUBSEP, SUBSEP "classic" SUBSEP, c)
-            sub(SUBSEP p[6] SUBSEP, SUBSEP "-" SUBSEP, c)
+            c = classic_row(rows[i], p[6])
             print FR[rows[i]] / 1e6, CV[rows[i]] / 1e6, T[c], T[rows[i]], SD[c], SD[rows[i]]
         }
     }
@@ -175,8 +180,7 @@ END {
         for (i = 1; i <= nrows; i++) {
             split(rows[i], p, SUBSEP)
             if (p[4] != "layered") continue
-            c = rows[i]; sub(SUBSEP "layered" SUBSEP, SUBSEP "classic" SUBSEP, c)
-            sub(SUBSEP p[6] SUBSEP, SUBSEP "-" SUBSEP, c)
+            c = classic_row(rows[i], p[6])
             printf "| %s | %s | %d | %d | %s | %s | %.2f | %.1f / %.1f | %.1f |\n", p[7], p[8], CV[rows[i]], FR[rows[i]],
                 pm(T[c], SD[c]), pm(T[rows[i]], SD[rows[i]]), RT[rows[i]], CP[c], CP[rows[i]],
                 (FR[rows[i]] > 0 ? 1e6 * T[rows[i]] / FR[rows[i]] : 0)
