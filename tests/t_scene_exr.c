@@ -6,7 +6,7 @@
 #include "harness.h"
 
 #include "scene/exr_io.h"
-#include "scene/raycast.h"
+#include "scene_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -105,25 +105,12 @@ static void deep_handmade(void)
 static void deep_rendered(void)
 {
     char path[256];
-    scene_volume_params vp;
-    scene_decomp d;
-    scene_camera cam;
-    scene_tf tf;
-    scene_domain dom;
     scene_layered img, back;
-    int nb[3] = {3, 3, 3};
     long frags = 0;
     size_t p;
 
     th_config("scene exr: deep round trip of a rendered rank");
-    scene_volume_params_default(&vp);
-    vp.dim[0] = vp.dim[1] = vp.dim[2] = 31;
-    scene_decomp_create(vp.dim, nb, 3, SCENE_ASSIGN_DIAGONAL, 0, &d);
-    scene_camera_orbit(&cam, vp.dim, 64, 40, 60, 15, 1.7, 1);
-    scene_tf_default(&tf, 0.5f, 0.4f);
-    TH_CHECK(scene_domain_for_rank(&vp, &d, 1, &dom) == 0, "domain");
-    TH_CHECK(scene_render_layered(&dom, &cam, &tf, 2, &img, NULL) == 0, "render");
-    TH_CHECK(img.num_layers >= 2, "want a multi-layer image, got %d", img.num_layers);
+    scene_fixture_render(&img);
     for (p = 0; p < (size_t)64 * 40 * (size_t)img.num_layers; p++) frags += img.color[p * 4 + 3] != 0.0f;
     TH_CHECK(frags > 100, "only %ld fragments", frags);
     temp_path(path, sizeof(path), "rank");
@@ -133,8 +120,6 @@ static void deep_rendered(void)
     remove(path);
     scene_layered_free(&img);
     scene_layered_free(&back);
-    scene_domain_free(&dom);
-    scene_decomp_free(&d);
     th_config_end();
 }
 

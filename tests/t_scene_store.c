@@ -5,7 +5,7 @@
  * refused with the documented codes. */
 #include "harness.h"
 
-#include "scene/raycast.h"
+#include "scene_fixture.h"
 #include "scene/store.h"
 
 #include <stdio.h>
@@ -52,25 +52,12 @@ static void render_round_trip(void)
 {
     char path[256], cut[256];
     const char *key = "t_scene_store: rank 1 of 3, 31^3, 64x40";
-    scene_volume_params vp;
-    scene_decomp d;
-    scene_camera cam;
-    scene_tf tf;
-    scene_domain dom;
     scene_layered img, back;
-    int nb[3] = {3, 3, 3};
     size_t slots;
     long size;
 
     th_config("scene store: rendered layered image round trip and refusals");
-    scene_volume_params_default(&vp);
-    vp.dim[0] = vp.dim[1] = vp.dim[2] = 31;
-    scene_decomp_create(vp.dim, nb, 3, SCENE_ASSIGN_DIAGONAL, 0, &d);
-    scene_camera_orbit(&cam, vp.dim, 64, 40, 60, 15, 1.7, 1);
-    scene_tf_default(&tf, 0.5f, 0.4f);
-    TH_CHECK(scene_domain_for_rank(&vp, &d, 1, &dom) == 0, "domain");
-    TH_CHECK(scene_render_layered(&dom, &cam, &tf, 2, &img, NULL) == 0, "render");
-    TH_CHECK(img.num_layers >= 2, "want a multi-layer image, got %d", img.num_layers);
+    scene_fixture_render(&img);
     slots = (size_t)img.width * img.height * (size_t)img.num_layers;
     temp_path(path, sizeof(path), "render");
     TH_CHECK(scene_store_write(path, key, &img) == 0, "write");
@@ -116,8 +103,6 @@ static void render_round_trip(void)
     remove(path);
     img.width = 0;
     TH_CHECK(scene_store_write(path, key, &img) == -1, "width 0 accepted");
-    scene_domain_free(&dom);
-    scene_decomp_free(&d);
     th_config_end();
 }
 
