@@ -206,6 +206,68 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
 
 static const IceTFloat icet_far_depth = 1.0f;
 
+/* Writes the front-most depth of a blended pixel (1 with no fragment). */
+#define ICET_PUT_FRONT_DEPTH(out, front, color_bytes)                        \
+    do {                                                                     \
+        if ((front) != NULL) memcpy((out), (front) + (color_bytes), 4);      \
+        else memcpy((out), &icet_far_depth, 4);                              \
+    } while (0)
+
+/* Blends the next k (<= c->active_left) records at cursor c into classic
+ * records from out on: the colour, then (with_depth) the front-most depth.
+ * Moves c->pos, c->frags_left and c->active_left past them and returns the
+ * end of what it wrote.  Counts are clamped to the run's total, so a
+ * corrupt one cannot lead past the section its run header promised. */
+ICET_ALWAYS_INLINE IceTByte *icetBlendRecords(IceTSparseCursor *c,
+                                              IceTSizeType k,
+                                              IceTByte *out,
+                                              const IceTFloat *background,
+                                              const int is_float,
+                                              const int with_depth)
+{
+    const IceTSizeType color_bytes = is_float ? 16 : 4;
+    const IceTSizeType frag = color_bytes + 4;
+    const IceTByte *p = c->pos;
+    IceTSizeType left = c->frags_left, i = 0;
+    if (c->active_left > 0 && left % c->active_left == 0) {
+        /* Every record may have the same count (1-layer images and their
+         * merges): step by the size that gives, so the next record's place
+         * does not wait for this one's count, and leave at the first
+         * record that differs.  With one fragment a pixel every count is
+         * 1 (an active pixel has one at least), so none is read. */
+        const IceTSizeType each = left/c->active_left;
+        const IceTSizeType stride = ICET_LAYER_COUNT_BYTES + each*frag;
+        for (; i < k && (each == 1 || icetLoadLayerCount(p) == each); i++) {
+            icetBlendFragments(out, p, each, background, is_float);
+            out += color_bytes;
+            if (with_depth) {
+                ICET_PUT_FRONT_DEPTH(out, each > 0 ? p + ICET_LAYER_COUNT_BYTES
+                                                   : NULL, color_bytes);
+                out += 4;
+            }
+            p += stride;
+        }
+        left -= i*each;
+    }
+    for (; i < k; i++) {
+        IceTSizeType n = icetLoadLayerCount(p);
+        if (n > left) n = left;
+        left -= n;
+        icetBlendFragments(out, p, n, background, is_float);
+        out += color_bytes;
+        if (with_depth) {
+            ICET_PUT_FRONT_DEPTH(out, n > 0 ? p + ICET_LAYER_COUNT_BYTES
+                                            : NULL, color_bytes);
+            out += 4;
+        }
+        p += ICET_LAYER_COUNT_BYTES + n*frag;
+    }
+    c->pos = p;
+    c->frags_left = left;
+    c->active_left -= k;
+    return out;
+}
+
 ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
                                            const IceTByte *end,
                                            IceTSizeType num_pixels,
@@ -253,45 +315,14 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
             icetStoreU32(out + 4, active);
             out += ICET_SPARSE_RUN_HEADER_BYTES;
         }
-        i = 0;
-        if (active > 0 && frags_left % (IceTSizeType)active == 0) {
-            /* Every record may have the same count (1-layer images and
-             * their merges): step by the size that gives, so the next
-             * record's place does not wait for this one's count, and
-             * leave at the first record that differs. */
-            const IceTSizeType each = frags_left/(IceTSizeType)active;
-            const IceTSizeType stride = ICET_LAYER_COUNT_BYTES + each*frag;
-            for (; i < active; i++) {
-                if (icetLoadLayerCount(pos) != each) break;
-                icetBlendFragments(out, pos, each, bg->color, is_float);
-                out += color_bytes;
-                if (with_depth) {
-                    memcpy(out, pos + ICET_LAYER_COUNT_BYTES + color_bytes,
-                           4);
-                    out += 4;
-                }
-                pos += stride;
-            }
-            frags_left -= (IceTSizeType)i*each;
-        }
-        for (; i < active; i++) {
-            /* Clamped to the run's total: a corrupt count cannot lead
-             * past the section checked above. */
-            IceTSizeType n = icetLoadLayerCount(pos);
-            if (n > frags_left) n = frags_left;
-            frags_left -= n;
-            icetBlendFragments(out, pos, n, bg->color, is_float);
-            out += color_bytes;
-            if (with_depth) {
-                if (n > 0) {
-                    memcpy(out, pos + ICET_LAYER_COUNT_BYTES + color_bytes,
-                           4);
-                } else {
-                    memcpy(out, &icet_far_depth, 4);
-                }
-                out += 4;
-            }
-            pos += ICET_LAYER_COUNT_BYTES + n*frag;
+        {
+            IceTSparseCursor run;
+            run.pos = pos;
+            run.active_left = (IceTSizeType)active;
+            run.frags_left = frags_left;
+            out = icetBlendRecords(&run, (IceTSizeType)active, out,
+                                   bg->color, is_float, with_depth);
+            pos = run.pos;
         }
         done += (IceTSizeType)(inactive + active);
     }
@@ -441,59 +472,15 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
 /* The float background of the merge being blended (set per image). */
 static IceTFloat icet_merge_blend_bg[4];
 
-/* Writes the front-most depth of a blended pixel (1 with no fragment). */
-#define ICET_PUT_FRONT_DEPTH(out, front, color_bytes)                        \
-    do {                                                                     \
-        if ((front) != NULL) memcpy((out), (front) + (color_bytes), 4);      \
-        else memcpy((out), &icet_far_depth, 4);                              \
-    } while (0)
-
-/* The next k records of c, where the other input has no pixel, blended as
- * icetBlendRuns blends them. */
+/* The next k records of c, where the other input has no pixel. */
 ICET_ALWAYS_INLINE void icetBlendCopyStretch(IceTSparseCursor *c,
                                              IceTSparseWriter *w,
                                              IceTSizeType k,
                                              const int is_float,
                                              const int with_depth)
 {
-    const IceTSizeType color_bytes = is_float ? 16 : 4;
-    const IceTSizeType frag = color_bytes + 4;
-    const IceTByte *p = c->pos;
-    IceTSizeType left = c->frags_left, i;
-    IceTByte *out = w->out;
-    if (left == c->active_left) {
-        /* One fragment a pixel (as in the merge's fast path): fixed
-         * strides, no count read. */
-        const IceTSizeType rec = ICET_LAYER_COUNT_BYTES + frag;
-        for (i = 0; i < k; i++) {
-            icetBlendFragments(out, p, 1, icet_merge_blend_bg, is_float);
-            out += color_bytes;
-            if (with_depth) {
-                memcpy(out, p + ICET_LAYER_COUNT_BYTES + color_bytes, 4);
-                out += 4;
-            }
-            p += rec;
-        }
-        left -= k;
-    } else {
-        for (i = 0; i < k; i++) {
-            IceTSizeType n = icetLoadLayerCount(p);
-            if (n > left) n = left;   /* corrupt: stay inside the run */
-            left -= n;
-            icetBlendFragments(out, p, n, icet_merge_blend_bg, is_float);
-            out += color_bytes;
-            if (with_depth) {
-                ICET_PUT_FRONT_DEPTH(out, n > 0 ? p + ICET_LAYER_COUNT_BYTES
-                                                : NULL, color_bytes);
-                out += 4;
-            }
-            p += ICET_LAYER_COUNT_BYTES + n*frag;
-        }
-    }
-    c->pos = p;
-    c->frags_left = left;
-    c->active_left -= k;
-    w->out = out;
+    w->out = icetBlendRecords(c, k, w->out, icet_merge_blend_bg, is_float,
+                              with_depth);
     w->active += (IceTUInt)k;
 }
 
