@@ -353,6 +353,13 @@ static IceTByte *icetBlendRunsAny(const IceTByte *runs,
  * for blended records of color_format (plus depth unless
  * ICET_COMPOSITE_ONE_BUFFER), holding every pixel active or at least
  * min_bytes.  Null image after an error (raised). */
+IceTInt64 icetBlendedImageBound64(IceTInt64 num_pixels, IceTEnum color_format)
+{
+    return icetSparseImageBound64(num_pixels,
+        icetColorFormatBytes(color_format)
+        + (icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER) ? 0 : 4));
+}
+
 static IceTSparseImage icetBlendedImageInBuffer(IceTEnum buffer_pname,
                                                 IceTEnum color_format,
                                                 IceTSizeType width,
@@ -365,9 +372,7 @@ static IceTSparseImage icetBlendedImageInBuffer(IceTEnum buffer_pname,
     const IceTEnum depth_format = icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER)
                                 ? ICET_IMAGE_DEPTH_NONE
                                 : ICET_IMAGE_DEPTH_FLOAT;
-    const IceTSizeType record = icetColorFormatBytes(color_format)
-                              + icetDepthFormatBytes(depth_format);
-    IceTInt64 bytes = icetSparseImageBound64(num_pixels, record);
+    IceTInt64 bytes = icetBlendedImageBound64(num_pixels, color_format);
     IceTSparseImage out;
     IceTInt *header;
     if (bytes < min_bytes) bytes = min_bytes;

@@ -162,6 +162,10 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
  * ICET_COMPOSITE_ONE_BUFFER is on.  Null image after an error (raised). */
 IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
                                        IceTEnum buffer_pname);
+/* Bytes of the largest such blended image of num_pixels pixels of
+ * color_format (what a receiver of blended pieces bounds them by). */
+IceTInt64 icetBlendedImageBound64(IceTInt64 num_pixels,
+                                  IceTEnum color_format);
 
 /* The last merge of a piece, blended in the same pass
  * (decompress_layered.c): the inputs' cursors (fresh, over width x height

@@ -494,9 +494,8 @@ void icetSingleImageCollect(const IceTInt *compose_group,
     /* Bounded by the whole image in the pieces' format, so a bad header
      * cannot make us allocate more than the image needs. */
     if (layered) {
-        IceTInt64 bound = icetSparseImageBound64(total,
-            icetColorFormatBytes(icetSparseImageGetColorFormat(piece))
-            + (icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER) ? 0 : 4));
+        IceTInt64 bound = icetBlendedImageBound64(total,
+            icetSparseImageGetColorFormat(piece));
         max_bytes = bound > 0x7FFFFFFF ? 0x7FFFFFFF : (IceTSizeType)bound;
     } else {
         max_bytes = icetSparseImageBufferSize(total, 1);

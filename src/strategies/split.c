@@ -394,9 +394,7 @@ static IceTSparseImage recv_blended(IceTSizeType width, IceTSizeType height,
     IceTSparseImage image = icetSparseImageNull();
 
     icetGetEnumv(ICET_COLOR_FORMAT, &blended_color); /* of this frame */
-    bound = icetSparseImageBound64((IceTInt64)width*height,
-                icetColorFormatBytes(blended_color)
-                + (icetIsEnabled(ICET_COMPOSITE_ONE_BUFFER) ? 0 : 4));
+    bound = icetBlendedImageBound64((IceTInt64)width*height, blended_color);
     buffer = icetCommRecvSized(SPLIT_RECV_BUF_A, owner,
                                ICET_SPLIT_COLLECT_TAG,
                                bound > 0x7FFFFFFF ? 0x7FFFFFFF
