@@ -230,4 +230,26 @@ static inline void icetSparseImageMakeEmpty(IceTSparseImage image)
     header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] = ICET_IMAGE_HEADER_BYTES;
 }
 
+/* ---- Splitting (sparse_split.c) ---------------------------------------- */
+
+/* The parts that icetSparseImageInterlace for num_partitions parts and
+ * then icetSparseImageSplit into as many parts would give, in one pass and
+ * without the interlaced copy: part t is the original block whose pixels
+ * start at offsets[t] (in_image_offset + icetGetInterlaceOffset(t, ...)).
+ * out_images must not include in_image.  A single round of radix-k cuts
+ * its image so. */
+void icetSparseImageSplitInterlaced(const IceTSparseImage in_image,
+                                    IceTSizeType in_image_offset,
+                                    IceTInt num_partitions,
+                                    IceTSparseImage *out_images,
+                                    IceTSizeType *offsets);
+/* The same into a state buffer sized from the input (as
+ * icetSparseImageSplitAlloc), classic or layered. */
+void icetSparseImageSplitInterlacedAlloc(const IceTSparseImage in_image,
+                                         IceTSizeType in_image_offset,
+                                         IceTInt num_partitions,
+                                         IceTEnum out_buffer_pname,
+                                         IceTSparseImage *out_images,
+                                         IceTSizeType *offsets);
+
 #endif /* ICET_SPARSE_RECORDS_H */

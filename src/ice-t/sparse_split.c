@@ -212,15 +212,21 @@ icetSparseImageSplitPartitionNumPixels(
          + eventual_num_partitions/num_partitions;
 }
 
-void
-icetSparseImageSplit(const IceTSparseImage in_image,
-                     IceTSizeType in_image_offset,
-                     IceTInt num_partitions,
-                     IceTInt eventual_num_partitions,
-                     IceTSparseImage *out_images,
-                     IceTSizeType *offsets)
+static IceTSizeType icetInterlaceIndex(IceTSizeType o, IceTSizeType e);
+static IceTSizeType icetInterlaceBlockSize(IceTSizeType o, IceTSizeType e,
+                                           IceTSizeType n);
+
+/* The split of icetSparseImageSplit, or with interlace (one part per
+ * eventual part) the interlaced one of icetSparseImageSplitInterlaced. */
+static void icetSplitParts(const IceTSparseImage in_image,
+                           IceTSizeType in_image_offset,
+                           IceTInt num_partitions,
+                           IceTInt eventual_num_partitions,
+                           IceTBoolean interlace,
+                           IceTSparseImage *out_images,
+                           IceTSizeType *offsets,
+                           const char *who)
 {
-    static const char who[] = "icetSparseImageSplit";
     IceTSparseInput in;
     IceTSparseCursor cursor;
     IceTSizeType sub_parts, per_sub_part, remainder, start, i;
@@ -245,7 +251,8 @@ icetSparseImageSplit(const IceTSparseImage in_image,
     }
     for (i = 0; i < num_partitions; i++) {
         if (!icetInputUsable(out_images[i], who)) return;
-        if (i > 0 && icetSparseImageEqual(out_images[i], in_image)) {
+        if ((i > 0 || interlace)
+            && icetSparseImageEqual(out_images[i], in_image)) {
             icetRaiseError(ICET_INVALID_VALUE,
                            "%s: only the first output may be the input.",
                            who);
@@ -263,6 +270,26 @@ icetSparseImageSplit(const IceTSparseImage in_image,
 
     icetInputCursor(&in, &cursor);
     start = 0;
+    if (interlace) {
+        /* The blocks in their original order, each into the part that
+         * holds it once interlaced: one pass over the input. */
+        for (i = 0; i < num_partitions; i++) {
+            IceTSizeType t = icetInterlaceIndex(i, num_partitions);
+            IceTSizeType size = icetInterlaceBlockSize(i, num_partitions,
+                                                       in.num_pixels);
+            offsets[t] = in_image_offset + start;
+            if (!icetPrepareLike(&in, out_images[t], size, 1, who)) {
+                icetSparseImageMakeEmpty(out_images[t]);
+                return;
+            }
+            if (!icetSparseCopyRange(in.layered, &cursor, size,
+                                     out_images[t], who)) {
+                return;
+            }
+            start += size;
+        }
+        return;
+    }
     for (i = 0; i < num_partitions; i++) {
         IceTSizeType extra = remainder < sub_parts ? remainder : sub_parts;
         IceTSizeType size = per_sub_part*sub_parts + extra;
@@ -297,6 +324,31 @@ icetSparseImageSplit(const IceTSparseImage in_image,
                                 out_images[0], who);
         }
     }
+}
+
+void
+icetSparseImageSplit(const IceTSparseImage in_image,
+                     IceTSizeType in_image_offset,
+                     IceTInt num_partitions,
+                     IceTInt eventual_num_partitions,
+                     IceTSparseImage *out_images,
+                     IceTSizeType *offsets)
+{
+    icetSplitParts(in_image, in_image_offset, num_partitions,
+                   eventual_num_partitions, ICET_FALSE, out_images, offsets,
+                   "icetSparseImageSplit");
+}
+
+void
+icetSparseImageSplitInterlaced(const IceTSparseImage in_image,
+                               IceTSizeType in_image_offset,
+                               IceTInt num_partitions,
+                               IceTSparseImage *out_images,
+                               IceTSizeType *offsets)
+{
+    icetSplitParts(in_image, in_image_offset, num_partitions,
+                   num_partitions, ICET_TRUE, out_images, offsets,
+                   "icetSparseImageSplitInterlaced");
 }
 
 /* ---- Interlace ---------------------------------------------------------- */
@@ -494,24 +546,25 @@ static IceTSizeType icetAllocBytes(const IceTSparseInput *in,
     return bytes > 0x7FFFFFFF ? -1 : (IceTSizeType)bytes;
 }
 
-void
-icetSparseImageSplitAlloc(const IceTSparseImage in_image,
-                          IceTSizeType in_image_offset,
-                          IceTInt num_partitions,
-                          IceTInt eventual_num_partitions,
-                          IceTEnum out_buffer_pname,
-                          IceTSparseImage *out_images,
-                          IceTSizeType *offsets)
+static void icetSplitAlloc(const IceTSparseImage in_image,
+                           IceTSizeType in_image_offset,
+                           IceTInt num_partitions,
+                           IceTInt eventual_num_partitions,
+                           IceTBoolean interlace,
+                           IceTEnum out_buffer_pname,
+                           IceTSparseImage *out_images,
+                           IceTSizeType *offsets,
+                           const char *who)
 {
-    static const char who[] = "icetSparseImageSplitAlloc";
     IceTSparseInput in;
     IceTSizeType part_pixels, slot;
     IceTByte *slots;
     IceTInt i;
     if (out_images == NULL || offsets == NULL || num_partitions < 2) {
         /* The checks and their errors are the plain split's. */
-        icetSparseImageSplit(in_image, in_image_offset, num_partitions,
-                             eventual_num_partitions, out_images, offsets);
+        icetSplitParts(in_image, in_image_offset, num_partitions,
+                       eventual_num_partitions, interlace, out_images,
+                       offsets, who);
         return;
     }
     if (!icetInputUsable(in_image, who)) return;
@@ -532,8 +585,36 @@ icetSparseImageSplitAlloc(const IceTSparseImage in_image,
         out_images[i] = icetSparseLike(&in, slots + (size_t)i*slot,
                                        part_pixels, 1);
     }
-    icetSparseImageSplit(in_image, in_image_offset, num_partitions,
-                         eventual_num_partitions, out_images, offsets);
+    icetSplitParts(in_image, in_image_offset, num_partitions,
+                   eventual_num_partitions, interlace, out_images, offsets,
+                   who);
+}
+
+void
+icetSparseImageSplitAlloc(const IceTSparseImage in_image,
+                          IceTSizeType in_image_offset,
+                          IceTInt num_partitions,
+                          IceTInt eventual_num_partitions,
+                          IceTEnum out_buffer_pname,
+                          IceTSparseImage *out_images,
+                          IceTSizeType *offsets)
+{
+    icetSplitAlloc(in_image, in_image_offset, num_partitions,
+                   eventual_num_partitions, ICET_FALSE, out_buffer_pname,
+                   out_images, offsets, "icetSparseImageSplitAlloc");
+}
+
+void
+icetSparseImageSplitInterlacedAlloc(const IceTSparseImage in_image,
+                                    IceTSizeType in_image_offset,
+                                    IceTInt num_partitions,
+                                    IceTEnum out_buffer_pname,
+                                    IceTSparseImage *out_images,
+                                    IceTSizeType *offsets)
+{
+    icetSplitAlloc(in_image, in_image_offset, num_partitions,
+                   num_partitions, ICET_TRUE, out_buffer_pname, out_images,
+                   offsets, "icetSparseImageSplitInterlacedAlloc");
 }
 
 IceTSparseImage

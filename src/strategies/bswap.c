@@ -39,8 +39,8 @@ void icetBswapRounds(IceTCompositeChain *chain,
             icetChainLastStage(chain);
         }
         icetStrategyExchangeParts(chain, pair, 2, (my_pos & bit) ? 1 : 0,
-                                  eventual_parts >> round, tag + round,
-                                  offset);
+                                  eventual_parts >> round, ICET_FALSE,
+                                  tag + round, offset);
     }
 }
 

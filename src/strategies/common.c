@@ -221,6 +221,18 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
                               IceTSparseImage **parts,
                               IceTSizeType **offsets)
 {
+    return icetStrategySplitParts(image, offset, num_parts, eventual_parts,
+                                  ICET_FALSE, parts, offsets);
+}
+
+IceTBoolean icetStrategySplitParts(IceTSparseImage image,
+                                   IceTSizeType offset,
+                                   IceTInt num_parts,
+                                   IceTInt eventual_parts,
+                                   IceTBoolean interlace,
+                                   IceTSparseImage **parts,
+                                   IceTSizeType **offsets)
+{
     IceTSizeType part_pixels;
     IceTSizeType slot_bytes;
     IceTByte *slots;
@@ -237,8 +249,15 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
         return ICET_TRUE;
     }
     if (icetSparseImageIsLayered(image)) {
-        icetSparseImageSplitAlloc(image, offset, num_parts, eventual_parts,
-                                  ICET_SI_PARTS_BUF, *parts, *offsets);
+        if (interlace) {
+            icetSparseImageSplitInterlacedAlloc(image, offset, num_parts,
+                                                ICET_SI_PARTS_BUF, *parts,
+                                                *offsets);
+        } else {
+            icetSparseImageSplitAlloc(image, offset, num_parts,
+                                      eventual_parts, ICET_SI_PARTS_BUF,
+                                      *parts, *offsets);
+        }
         return icetSparseImageIsNull((*parts)[0]) ? ICET_FALSE : ICET_TRUE;
     }
 
@@ -260,9 +279,139 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
         (*parts)[i] = icetSparseImageAssignBuffer(slots + i*slot_bytes,
                                                   part_pixels, 1);
     }
-    icetSparseImageSplit(image, offset, num_parts, eventual_parts,
-                         *parts, *offsets);
+    if (interlace) {
+        icetSparseImageSplitInterlaced(image, offset, num_parts, *parts,
+                                       *offsets);
+    } else {
+        icetSparseImageSplit(image, offset, num_parts, eventual_parts,
+                             *parts, *offsets);
+    }
     return ICET_TRUE;
+}
+
+/* One round's messages, all posted before any is waited for, so that no
+ * member waits on a partner that is itself still waiting on a third (the
+ * lock step that pairwise send-receive steps make, which oversubscribed
+ * ranks pay for in scheduler slices).
+ *
+ * Classic parts have a size bound (a part's pixel count), so each receive
+ * is posted at once into its own slot, as one plain message: no probe, no
+ * size header, the transfer may start as soon as the sender posts.
+ * Layered parts have none: every send is posted, then the receives are
+ * sized by probing in the order they are composited. */
+typedef struct {
+    IceTBoolean layered;
+    IceTInt k;
+    IceTSizeType bound;         /* classic: bytes of a receive slot */
+    IceTByte *slots;            /* classic: k - 1 receive slots */
+    IceTCommRequest *recvs;     /* classic: one per step */
+    IceTCommRequest *sends;     /* all send requests */
+    IceTInt *headers;           /* layered: one size header per step */
+    int num_sends;
+} IceTRoundMessages;
+
+#define ICET_SI_ROUND_REQUESTS_BUF ICET_SI_STRATEGY_BUFFER_12
+
+/* Posts the round: step s sends send_images[s] to to_ranks[s] and (classic)
+ * receives from from_ranks[s], s = 1 .. k-1.  own is this member's part
+ * (its size bounds the classic receives). */
+static IceTBoolean roundPost(IceTRoundMessages *m,
+                             IceTSparseImage own,
+                             IceTInt k,
+                             IceTSparseImage const *send_images,
+                             const IceTInt *to_ranks,
+                             const IceTInt *from_ranks,
+                             int tag)
+{
+    IceTSizeType request_count = 0, bytes;
+    IceTInt step;
+    IceTByte *block;
+
+    m->layered = icetSparseImageIsLayered(own);
+    m->k = k;
+    m->num_sends = 0;
+    m->slots = NULL;
+    m->recvs = NULL;
+    m->headers = NULL;
+    if (m->layered) {
+        for (step = 1; step < k; step++) {
+            IceTVoid *buffer;
+            IceTSizeType size;
+            icetSparseImagePackageForSend(send_images[step], &buffer, &size);
+            request_count += icetCommIsendSizedCount(size);
+        }
+    } else {
+        request_count = 2*(IceTSizeType)(k - 1);
+    }
+    bytes = request_count*(IceTSizeType)sizeof(IceTCommRequest)
+        + (IceTSizeType)k*(IceTSizeType)sizeof(IceTInt);
+    block = icetGetStateBuffer(ICET_SI_ROUND_REQUESTS_BUF, bytes);
+    if (block == NULL) return ICET_FALSE;
+    m->sends = (IceTCommRequest *)block;
+    m->headers = (IceTInt *)(block
+        + request_count*(IceTSizeType)sizeof(IceTCommRequest));
+
+    if (!m->layered) {
+        m->recvs = m->sends + (k - 1);
+        m->bound = icetSparseImageBufferSize(
+            icetSparseImageGetNumPixels(own), 1);
+        m->bound = (IceTSizeType)((m->bound + 7) & ~7);
+        if (m->bound <= 0 || m->bound > 0x7FFFFFFF/(k > 1 ? k - 1 : 1)) {
+            icetRaiseError(ICET_OUT_OF_MEMORY,
+                           "%d receive buffers of %d bytes do not fit",
+                           (int)(k - 1), (int)m->bound);
+            return ICET_FALSE;
+        }
+        m->slots = icetGetStateBuffer(ICET_SI_RECEIVE_BUF_A,
+                                      m->bound*(k - 1));
+        if (m->slots == NULL) return ICET_FALSE;
+        for (step = 1; step < k; step++) {
+            m->recvs[step - 1] = icetCommIrecv(
+                m->slots + (size_t)(step - 1)*(size_t)m->bound, m->bound,
+                ICET_BYTE, from_ranks[step], tag);
+        }
+    }
+    for (step = 1; step < k; step++) {
+        IceTVoid *buffer;
+        IceTSizeType size;
+        icetSparseImagePackageForSend(send_images[step], &buffer, &size);
+        if (m->layered) {
+            m->num_sends += icetCommIsendSized(buffer, size, to_ranks[step],
+                                               tag, &m->headers[step],
+                                               m->sends + m->num_sends);
+        } else {
+            m->sends[m->num_sends++] = icetCommIsend(buffer, size, ICET_BYTE,
+                                                     to_ranks[step], tag);
+        }
+    }
+    return ICET_TRUE;
+}
+
+/* The image of step s (1 .. k-1), waited for or received now.  Layered
+ * receives alternate two buffers: an image waits in its buffer for at most
+ * one further receive. */
+static IceTSparseImage roundReceive(IceTRoundMessages *m,
+                                    IceTInt step,
+                                    IceTSparseImage like,
+                                    int rank,
+                                    int tag)
+{
+    IceTByte *buffer;
+    if (m->layered) {
+        return icetStrategyRecvImage((step % 2) ? ICET_SI_RECEIVE_BUF_A
+                                                : ICET_SI_RECEIVE_BUF_B,
+                                     like, rank, tag);
+    }
+    buffer = m->slots + (size_t)(step - 1)*(size_t)m->bound;
+    icetCommWait(&m->recvs[step - 1]);
+    return unpackReceived(ICET_SI_RECEIVE_BUF_B, buffer, m->bound, like,
+                          rank);
+}
+
+static void roundFinish(IceTRoundMessages *m)
+{
+    if (m->recvs != NULL) icetCommWaitall(m->k - 1, m->recvs);
+    icetCommWaitall(m->num_sends, m->sends);
 }
 
 void icetStrategyExchangeParts(IceTCompositeChain *chain,
@@ -270,6 +419,7 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
                                IceTInt k,
                                IceTInt my_index,
                                IceTInt eventual_parts,
+                               IceTBoolean interlace,
                                int tag,
                                IceTSizeType *offset)
 {
@@ -279,39 +429,63 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
     IceTCompositeChain behind;
     IceTBoolean have_behind = ICET_FALSE;
     const IceTBoolean last_stage = chain->last_stage;
+    IceTRoundMessages messages;
+    IceTSparseImage send_images[ICET_STRATEGY_MAX_GROUP] = { { NULL } };
+    IceTInt to_ranks[ICET_STRATEGY_MAX_GROUP] = { 0 };
+    IceTInt from_ranks[ICET_STRATEGY_MAX_GROUP] = { 0 };
+    IceTSparseImage *sends = send_images;
+    IceTInt *to = to_ranks, *from = from_ranks;
     IceTInt step;
 
     chain->last_stage = ICET_FALSE;
+    if (k > ICET_STRATEGY_MAX_GROUP) {
+        /* A prime group beyond the stack arrays: state buffer for them. */
+        IceTByte *block = icetGetStateBuffer(ICET_SI_STRATEGY_BUFFER_15,
+            (IceTSizeType)k*(IceTSizeType)(sizeof(IceTSparseImage)
+                                           + 2*sizeof(IceTInt)));
+        if (block == NULL) return;
+        sends = (IceTSparseImage *)block;
+        to = (IceTInt *)(block + (size_t)k*sizeof(IceTSparseImage));
+        from = to + k;
+    }
+    for (step = 1; step < k; step++) {
+        to[step] = ranks[(my_index + step) % k];
+        from[step] = ranks[(my_index + k - step) % k];
+    }
 
-    if (!icetStrategySplit(chain->image, *offset, k, eventual_parts,
-                           &parts, &offsets)) {
+    if (!icetStrategySplitParts(chain->image, *offset, k, eventual_parts,
+                                interlace, &parts, &offsets)) {
         /* Out of memory (already raised): still trade, with empty images,
          * so that the partners do not wait forever. */
         for (step = 1; step < k; step++) {
-            icetStrategySendRecvImage(icetStrategyEmptyPiece(),
-                ranks[(my_index + step) % k], ICET_SI_RECEIVE_BUF_A,
-                chain->image, ranks[(my_index + k - step) % k], tag);
+            sends[step] = icetStrategyEmptyPiece();
+        }
+        if (roundPost(&messages, chain->image, k, sends, to, from, tag)) {
+            for (step = 1; step < k; step++) {
+                roundReceive(&messages, step, chain->image, from[step], tag);
+            }
+            roundFinish(&messages);
         }
         return;
     }
     own = parts[my_index];
     *offset = offsets[my_index];
     chain->image = own;
-
-    /* Step s trades with the members s places ahead and behind, a
-     * pairing that never deadlocks.  The images in front arrive nearest
-     * first and are added to the front of the chain; the ones behind
-     * arrive farthest first and build their own chain, added at the end.
-     * Consecutive receives alternate buffers: an image waits in its
-     * buffer for at most one further receive. */
     for (step = 1; step < k; step++) {
-        IceTInt to = (my_index + step) % k;
-        IceTInt from = (my_index + k - step) % k;
-        IceTEnum pname = (step % 2) ? ICET_SI_RECEIVE_BUF_A
-                                    : ICET_SI_RECEIVE_BUF_B;
-        IceTSparseImage received = icetStrategySendRecvImage(
-            parts[to], ranks[to], pname, own, ranks[from], tag);
-        if (from < my_index) {
+        sends[step] = parts[(my_index + step) % k];
+    }
+    if (!roundPost(&messages, own, k, sends, to, from, tag)) return;
+
+    /* Step s brings the member s places behind in the ring.  The images in
+     * front come nearest first and are added to the front of the chain;
+     * the ones behind come farthest first and build their own chain, added
+     * at the end.  The order is fixed (not arrival order), so the result
+     * does not depend on timing. */
+    for (step = 1; step < k; step++) {
+        IceTInt source = (my_index + k - step) % k;
+        IceTSparseImage received = roundReceive(&messages, step, own,
+                                                from[step], tag);
+        if (source < my_index) {
             /* The last image in front is the last merge unless some
              * arrived behind. */
             if (last_stage && step == k - 1 && !have_behind) {
@@ -330,6 +504,7 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
         if (last_stage) icetChainBlendNext(chain);
         icetChainAddBack(chain, behind.image);
     }
+    roundFinish(&messages);
 }
 
 /* ---- Results ---------------------------------------------------------- */

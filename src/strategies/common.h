@@ -18,7 +18,9 @@
  *   ICET_SI_STRATEGY_BUFFER_11     ranks of a round's group or set
  *   ICET_SI_STRATEGY_BUFFER_13     empty and cleared results
  *   ICET_SI_STRATEGY_BUFFER_14     argument checks (select.c)
- *   ICET_SI_STRATEGY_BUFFER_12, 15 unused
+ *   ICET_SI_STRATEGY_BUFFER_12     requests of a round's messages
+ *   ICET_SI_STRATEGY_BUFFER_15     a round's peers (groups of more than
+ *                                  ICET_STRATEGY_MAX_GROUP)
  * icetSingleImageCollect uses ICET_STRATEGY_COMMON_BUF_0 (received
  * pieces).
  */
@@ -58,6 +60,8 @@
 
 /* Rounds never exceed the bits of a group size. */
 #define ICET_STRATEGY_MAX_ROUNDS 32
+/* Round groups up to this size keep their peers on the stack. */
+#define ICET_STRATEGY_MAX_GROUP 64
 
 /* ---- A running composite --------------------------------------------- */
 
@@ -134,16 +138,31 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
                               IceTSparseImage **parts,
                               IceTSizeType **offsets);
 
-/* Splits chain's image into k parts, keeps part my_index, trades the
- * others with the group (member t is ranks[t] and keeps part t) and
- * composites the k images of the kept part in member order into chain.
- * *offset is the pixel offset of the chain's image, updated to the kept
- * part's.  After icetChainLastStage, its last merge is the piece's last. */
+/* icetStrategySplit, or with interlace (eventual_parts == num_parts) the
+ * parts of the interlaced image cut in one pass from image itself
+ * (icetSparseImageSplitInterlaced): a strategy with one splitting round
+ * gets its interlaced partitions without making the interlaced copy. */
+IceTBoolean icetStrategySplitParts(IceTSparseImage image,
+                                   IceTSizeType offset,
+                                   IceTInt num_parts,
+                                   IceTInt eventual_parts,
+                                   IceTBoolean interlace,
+                                   IceTSparseImage **parts,
+                                   IceTSizeType **offsets);
+
+/* Splits chain's image into k parts (interlaced as icetStrategySplitParts
+ * says), keeps part my_index, trades the others with the group (member t
+ * is ranks[t] and keeps part t) and composites the k images of the kept
+ * part in member order into chain.  Every message of the round is posted
+ * before any is waited for.  *offset is the pixel offset of the chain's
+ * image, updated to the kept part's.  After icetChainLastStage, its last
+ * merge is the piece's last. */
 void icetStrategyExchangeParts(IceTCompositeChain *chain,
                                const IceTInt *ranks,
                                IceTInt k,
                                IceTInt my_index,
                                IceTInt eventual_parts,
+                               IceTBoolean interlace,
                                int tag,
                                IceTSizeType *offset);
 

@@ -104,7 +104,7 @@ icetRadixkCompose(const IceTInt *compose_group,
     IceTRadixkPlan plan;
     IceTInt *ranks;
     IceTInt round, t, stride = 1, partition = 0;
-    IceTBoolean interlaced;
+    IceTBoolean interlaced, split_interlaced;
     IceTCompositeChain chain;
     IceTSizeType offset = 0;
 
@@ -119,10 +119,21 @@ icetRadixkCompose(const IceTInt *compose_group,
         *piece_offset = 0;
         return;
     }
-    icetChainInit(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
-                  icetStrategyMaybeInterlace(input_image,
-                                             plan.num_partitions,
-                                             &interlaced));
+    /* One splitting round cuts the interlaced partitions straight from
+     * the input (icetStrategySplitParts): the interlaced copy would only
+     * be cut again. */
+    split_interlaced = plan.num_rounds == 1 && plan.num_partitions > 2
+        && icetIsEnabled(ICET_INTERLACE_IMAGES);
+    if (split_interlaced) {
+        icetChainInit(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
+                      input_image);
+        interlaced = ICET_FALSE;
+    } else {
+        icetChainInit(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
+                      icetStrategyMaybeInterlace(input_image,
+                                                 plan.num_partitions,
+                                                 &interlaced));
+    }
 
     for (round = 0; round < plan.num_rounds; round++) {
         IceTInt k = plan.k[round];
@@ -137,6 +148,7 @@ icetRadixkCompose(const IceTInt *compose_group,
         /* stride is the product of the factors used so far. */
         icetStrategyExchangeParts(&chain, ranks, k, digit,
                                   plan.num_partitions/stride,
+                                  split_interlaced,
                                   ICET_RADIXK_TAG + round, &offset);
         partition = partition*k + digit;
         stride *= k;

@@ -164,7 +164,8 @@ icetRadixkrCompose(const IceTInt *compose_group,
             icetChainLastStage(&chain);
         }
         icetStrategyExchangeParts(&chain, set + (pos - t), k, t, eventual,
-                                  ICET_RADIXKR_TAG + round, &offset);
+                                  ICET_FALSE, ICET_RADIXKR_TAG + round,
+                                  &offset);
         partition = partition*k + t;
         eventual /= k;
 
