@@ -125,34 +125,66 @@
         (b)->pos += 16;                                                      \
     } while (0)
 
+/* A stretch of k pairs with the cursors in locals (the stores write
+ * bytes, which the compiler must assume could alias the structs): one
+ * loop of loads, arithmetic and stores.  pair is one of the macros above
+ * and works on anything with pos / out members. */
+typedef struct { const IceTByte *pos; } IceTClassicIn;
+typedef struct { IceTByte *out; } IceTClassicOut;
+#define ICET_CLASSIC_STRETCH(f, b, w, k, pair)                               \
+    do {                                                                     \
+        IceTClassicIn icet_f_in_, icet_b_in_;                                \
+        IceTClassicOut icet_w_out_;                                          \
+        IceTSizeType icet_i_;                                                \
+        icet_f_in_.pos = (f)->pos;                                           \
+        icet_b_in_.pos = (b)->pos;                                           \
+        icet_w_out_.out = (w)->out;                                          \
+        for (icet_i_ = 0; icet_i_ < (k); icet_i_++) {                        \
+            pair(&icet_f_in_, &icet_b_in_, &icet_w_out_);                    \
+        }                                                                    \
+        (f)->pos = icet_f_in_.pos;                                           \
+        (b)->pos = icet_b_in_.pos;                                           \
+        (w)->out = icet_w_out_.out;                                          \
+    } while (0)
+#define ICET_Z_PAIR_4(f, b, w)  ICET_Z_PAIR(f, b, w, 4)
+#define ICET_Z_PAIR_16(f, b, w) ICET_Z_PAIR(f, b, w, 16)
+#define ICET_Z_PAIR_12(f, b, w) ICET_Z_PAIR(f, b, w, 12)
+#define ICET_Z_PAIR_0(f, b, w)  ICET_Z_PAIR(f, b, w, 0)
+
 #define ICETCC_FUNCTION      icetCompositeSparseZUByte
 #define ICETCC_SPLIT_NAME(x) x##Classic
-#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 4)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    ICET_CLASSIC_STRETCH(f, b, w, k, ICET_Z_PAIR_4)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseZFloat
 #define ICETCC_SPLIT_NAME(x) x##Classic
-#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 16)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    ICET_CLASSIC_STRETCH(f, b, w, k, ICET_Z_PAIR_16)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseZRGBFloat
 #define ICETCC_SPLIT_NAME(x) x##Classic
-#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 12)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    ICET_CLASSIC_STRETCH(f, b, w, k, ICET_Z_PAIR_12)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseZDepthOnly
 #define ICETCC_SPLIT_NAME(x) x##Classic
-#define ICETCC_MERGE(f, b, w) ICET_Z_PAIR(f, b, w, 0)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    ICET_CLASSIC_STRETCH(f, b, w, k, ICET_Z_PAIR_0)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseBlendUByte
 #define ICETCC_SPLIT_NAME(x) x##Classic
-#define ICETCC_MERGE(f, b, w) ICET_UBYTE_PAIR(f, b, w)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    ICET_CLASSIC_STRETCH(f, b, w, k, ICET_UBYTE_PAIR)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseBlendFloat
 #define ICETCC_SPLIT_NAME(x) x##Classic
-#define ICETCC_MERGE(f, b, w) ICET_FLOAT_PAIR(f, b, w)
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    ICET_CLASSIC_STRETCH(f, b, w, k, ICET_FLOAT_PAIR)
 #include "cc_composite_body.h"
 
 /* ---- Layered: fragment lists merged by depth ----------------------------

@@ -315,8 +315,11 @@ static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
  * between the header and the bound for its size.  The capacity (field 5)
  * becomes the received pixel count; the buffer is written only when the
  * image is valid. */
-IceTSparseImage
-icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
+/* The unpackage of both entry points: walk_runs ICET_FALSE trusts the runs
+ * to the consumers (whose walks are bounded) and checks the header only,
+ * used bytes against max_bytes too. */
+static IceTSparseImage unpackage(IceTVoid *buffer, IceTBoolean walk_runs,
+                                 IceTInt64 max_bytes)
 {
     IceTSparseImage image = icetSparseImageNull();
     IceTInt header[ICET_IMAGE_DATA_START_INDEX];
@@ -332,6 +335,13 @@ icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
     memcpy(header, buffer, sizeof(header));
     if (header[ICET_IMAGE_MAGIC_NUM_INDEX]
             == (IceTInt)ICET_SPARSE_LAYERED_IMAGE_MAGIC_NUM) {
+        if (header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] > max_bytes) {
+            icetRaiseError(ICET_INVALID_VALUE, "Received sparse layered image"
+                           " claims %d bytes of a %lld-byte message.",
+                           (int)header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
+                           (long long)max_bytes);
+            return image;
+        }
         return unpackage_layered(buffer, header);
     }
     color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
@@ -351,9 +361,11 @@ icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
     record_bytes = icetSparseImageRecordBytes(header);
     if (used < ICET_IMAGE_HEADER_BYTES
         || used > icetSparseImageBound64(num_pixels, record_bytes)
-        || !runs_valid((const IceTByte *)buffer + ICET_IMAGE_HEADER_BYTES,
-                       used - ICET_IMAGE_HEADER_BYTES, num_pixels,
-                       record_bytes)) {
+        || used > max_bytes
+        || (walk_runs
+            && !runs_valid((const IceTByte *)buffer + ICET_IMAGE_HEADER_BYTES,
+                           used - ICET_IMAGE_HEADER_BYTES, num_pixels,
+                           record_bytes))) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "Received sparse image of %lld bytes is inconsistent"
                        " with its %lld pixels.", (long long)used,
@@ -364,4 +376,16 @@ icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
     memcpy(buffer, header, sizeof(header));
     image.opaque_internals = buffer;
     return image;
+}
+
+IceTSparseImage
+icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
+{
+    return unpackage(buffer, ICET_TRUE, (IceTInt64)0x7FFFFFFF);
+}
+
+IceTSparseImage
+icetSparseImageUnpackageReceived(IceTVoid *buffer, IceTSizeType num_bytes)
+{
+    return unpackage(buffer, ICET_FALSE, (IceTInt64)num_bytes);
 }

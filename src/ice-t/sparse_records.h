@@ -230,6 +230,18 @@ static inline void icetSparseImageMakeEmpty(IceTSparseImage image)
     header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] = ICET_IMAGE_HEADER_BYTES;
 }
 
+/* ---- Receiving (sparse_image.c) ----------------------------------------- */
+
+/* icetSparseImageUnpackageFromReceive for a message of num_bytes bytes,
+ * without its walk over a classic image's runs: the header is checked (its
+ * used bytes within num_bytes), the runs are left to the consumers, whose
+ * walks are bounded by the used bytes and the pixel count and raise
+ * ICET_INVALID_VALUE on corrupt runs (composite, decompress, split, copy,
+ * interlace).  Layered images are walked as before: their decoders rely on
+ * it.  One read pass less over every received image. */
+IceTSparseImage icetSparseImageUnpackageReceived(IceTVoid *buffer,
+                                                 IceTSizeType num_bytes);
+
 /* ---- Splitting (sparse_split.c) ---------------------------------------- */
 
 /* The parts that icetSparseImageInterlace for num_partitions parts and

@@ -152,7 +152,7 @@ static IceTSparseImage unpackReceived(IceTEnum pname,
     IceTSparseImage image = icetSparseImageNull();
 
     if (buffer != NULL) {
-        image = icetSparseImageUnpackageFromReceive(buffer);
+        image = icetSparseImageUnpackageReceived(buffer, num_bytes);
     }
     if (icetSparseImageIsNull(image)) {
         /* Unpackage or the receive already raised the error. */
@@ -679,6 +679,7 @@ void icetSingleImageCollect(const IceTInt *compose_group,
         IceTSparseImage image;
         IceTInt header[2] = { 0, 0 };
         IceTVoid *buffer = NULL;
+        IceTSizeType num_bytes = 0;
         if (member == me) continue;
         icetTimingCollectBegin();
         icetCommRecv(header, 2, ICET_INT, compose_group[member],
@@ -686,11 +687,11 @@ void icetSingleImageCollect(const IceTInt *compose_group,
         if (header[1] > 0) {
             buffer = icetCommRecvSized(
                 ICET_STRATEGY_COMMON_BUF_0, compose_group[member],
-                ICET_COLLECT_TAG + 1, max_bytes, NULL);
+                ICET_COLLECT_TAG + 1, max_bytes, &num_bytes);
         }
         icetTimingCollectEnd();
         if (buffer == NULL) continue;
-        image = icetSparseImageUnpackageFromReceive(buffer);
+        image = icetSparseImageUnpackageReceived(buffer, num_bytes);
         if (icetSparseImageIsNull(image)) continue;
         if (collectPiece(image, header[0], header[1], member,
                          result_image)) {
