@@ -244,24 +244,33 @@ IceTSparseImage icetSparseImageUnpackageReceived(IceTVoid *buffer,
 
 /* ---- Splitting (sparse_split.c) ---------------------------------------- */
 
-/* The parts that icetSparseImageInterlace for num_partitions parts and
- * then icetSparseImageSplit into as many parts would give, in one pass and
- * without the interlaced copy: part t is the original block whose pixels
- * start at offsets[t] (in_image_offset + icetGetInterlaceOffset(t, ...)).
- * out_images must not include in_image.  A single round of radix-k cuts
- * its image so. */
-void icetSparseImageSplitInterlaced(const IceTSparseImage in_image,
+/* The cut of a single-image strategy's round: icetSparseImageSplit, or
+ * with interlace (one part per eventual part) the parts that
+ * icetSparseImageInterlace and then icetSparseImageSplit into as many
+ * parts would give, in one pass and without the interlaced copy: part t is
+ * the original block whose pixels start at offsets[t] (in_image_offset +
+ * icetGetInterlaceOffset(t, ...)).  out_images[0] may be in_image (part 0
+ * is then written over it, as icetSparseImageSplit allows): block 0 is
+ * part 0 either way.  A single round of radix-k cuts its image so. */
+void icetSparseImageSplitParts(const IceTSparseImage in_image,
+                               IceTSizeType in_image_offset,
+                               IceTInt num_partitions,
+                               IceTInt eventual_num_partitions,
+                               IceTBoolean interlace,
+                               IceTSparseImage *out_images,
+                               IceTSizeType *offsets);
+/* The same into state buffer out_buffer_pname (icetSparseImageSplitAlloc),
+ * part 0 over in_image if in_place.  Layered parts are packed one after the
+ * other: the buffer is the input's size plus a few headers a part, not a
+ * whole image a part. */
+void icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
                                     IceTSizeType in_image_offset,
                                     IceTInt num_partitions,
+                                    IceTInt eventual_num_partitions,
+                                    IceTBoolean interlace,
+                                    IceTBoolean in_place,
+                                    IceTEnum out_buffer_pname,
                                     IceTSparseImage *out_images,
                                     IceTSizeType *offsets);
-/* The same into a state buffer sized from the input (as
- * icetSparseImageSplitAlloc), classic or layered. */
-void icetSparseImageSplitInterlacedAlloc(const IceTSparseImage in_image,
-                                         IceTSizeType in_image_offset,
-                                         IceTInt num_partitions,
-                                         IceTEnum out_buffer_pname,
-                                         IceTSparseImage *out_images,
-                                         IceTSizeType *offsets);
 
 #endif /* ICET_SPARSE_RECORDS_H */

@@ -216,8 +216,16 @@ static IceTSizeType icetInterlaceIndex(IceTSizeType o, IceTSizeType e);
 static IceTSizeType icetInterlaceBlockSize(IceTSizeType o, IceTSizeType e,
                                            IceTSizeType n);
 
+static IceTSparseImage icetSparseLike(const IceTSparseInput *in,
+                                      IceTVoid *buffer,
+                                      IceTSizeType width,
+                                      IceTSizeType height);
+
 /* The split of icetSparseImageSplit, or with interlace (one part per
- * eventual part) the interlaced one of icetSparseImageSplitInterlaced. */
+ * eventual part) the interlaced one of icetSparseImageSplitParts.
+ * With pack != NULL the outputs (but an in-place part 0) are made here,
+ * one after the other in pack's pack_bytes (which the caller sized as
+ * icetSplitPackBytes says). */
 static void icetSplitParts(const IceTSparseImage in_image,
                            IceTSizeType in_image_offset,
                            IceTInt num_partitions,
@@ -225,12 +233,14 @@ static void icetSplitParts(const IceTSparseImage in_image,
                            IceTBoolean interlace,
                            IceTSparseImage *out_images,
                            IceTSizeType *offsets,
+                           IceTByte *pack,
+                           IceTSizeType pack_bytes,
                            const char *who)
 {
     IceTSparseInput in;
     IceTSparseCursor cursor;
     IceTSizeType sub_parts, per_sub_part, remainder, start, i;
-    IceTSizeType first_size = 0;
+    IceTSizeType first_size = 0, packed = 0;
     IceTBoolean in_place;
 
     if (num_partitions < 2 || eventual_num_partitions < num_partitions
@@ -250,9 +260,12 @@ static void icetSplitParts(const IceTSparseImage in_image,
         return;
     }
     for (i = 0; i < num_partitions; i++) {
+        if (pack != NULL
+            && (i > 0 || icetSparseImageIsNull(out_images[0]))) {
+            continue;                           /* made below */
+        }
         if (!icetInputUsable(out_images[i], who)) return;
-        if ((i > 0 || interlace)
-            && icetSparseImageEqual(out_images[i], in_image)) {
+        if (i > 0 && icetSparseImageEqual(out_images[i], in_image)) {
             icetRaiseError(ICET_INVALID_VALUE,
                            "%s: only the first output may be the input.",
                            who);
@@ -261,6 +274,7 @@ static void icetSplitParts(const IceTSparseImage in_image,
     }
     icetSparseInputInit(&in, in_image);
     in_place = icetSparseImageEqual(out_images[0], in_image);
+    if (pack != NULL && !in_place) out_images[0] = icetSparseImageNull();
 
     /* Each part is sub_parts eventual parts; the remainder pixels go one
      * per eventual part, front to back. */
@@ -268,16 +282,43 @@ static void icetSplitParts(const IceTSparseImage in_image,
     per_sub_part = in.num_pixels/eventual_num_partitions;
     remainder = in.num_pixels%eventual_num_partitions;
 
+    /* The parts in the input's order; interlaced, block i of the input is
+     * part icetInterlaceIndex(i), so one pass cuts them all.  Block 0 is
+     * part 0 either way. */
     icetInputCursor(&in, &cursor);
     start = 0;
-    if (interlace) {
-        /* The blocks in their original order, each into the part that
-         * holds it once interlaced: one pass over the input. */
-        for (i = 0; i < num_partitions; i++) {
-            IceTSizeType t = icetInterlaceIndex(i, num_partitions);
-            IceTSizeType size = icetInterlaceBlockSize(i, num_partitions,
-                                                       in.num_pixels);
-            offsets[t] = in_image_offset + start;
+    for (i = 0; i < num_partitions; i++) {
+        IceTSizeType t = i, size;
+        if (interlace) {
+            t = icetInterlaceIndex(i, num_partitions);
+            size = icetInterlaceBlockSize(i, num_partitions, in.num_pixels);
+        } else {
+            IceTSizeType extra = remainder < sub_parts ? remainder
+                                                       : sub_parts;
+            size = per_sub_part*sub_parts + extra;
+            remainder -= extra;
+        }
+        offsets[t] = in_image_offset + start;
+        if (t == 0) {
+            first_size = size;
+        }
+        if (t == 0 && in_place) {
+            /* Written last, over its own input: skip it for now. */
+            if (!icetCursorSkip(in.layered, &cursor, size)) {
+                icetSparseCorrupt(who);
+                return;
+            }
+        } else {
+            if (pack != NULL) {
+                /* The bound covers every part's headers: the records
+                 * are the input's, each once. */
+                if (pack_bytes - packed < ICET_IMAGE_HEADER_BYTES) {
+                    icetRaiseError(ICET_SANITY_CHECK_FAIL,
+                                   "%s: packed parts overran.", who);
+                    return;
+                }
+                out_images[t] = icetSparseLike(&in, pack + packed, size, 1);
+            }
             if (!icetPrepareLike(&in, out_images[t], size, 1, who)) {
                 icetSparseImageMakeEmpty(out_images[t]);
                 return;
@@ -286,32 +327,9 @@ static void icetSplitParts(const IceTSparseImage in_image,
                                      out_images[t], who)) {
                 return;
             }
-            start += size;
-        }
-        return;
-    }
-    for (i = 0; i < num_partitions; i++) {
-        IceTSizeType extra = remainder < sub_parts ? remainder : sub_parts;
-        IceTSizeType size = per_sub_part*sub_parts + extra;
-        remainder -= extra;
-        offsets[i] = in_image_offset + start;
-        if (i == 0) {
-            first_size = size;
-        }
-        if (i == 0 && in_place) {
-            /* Written last, over its own input: skip it for now. */
-            if (!icetCursorSkip(in.layered, &cursor, size)) {
-                icetSparseCorrupt(who);
-                return;
-            }
-        } else {
-            if (!icetPrepareLike(&in, out_images[i], size, 1, who)) {
-                icetSparseImageMakeEmpty(out_images[i]);
-                return;
-            }
-            if (!icetSparseCopyRange(in.layered, &cursor, size,
-                                     out_images[i], who)) {
-                return;
+            if (pack != NULL) {
+                packed += (icetSparseImageGetCompressedBufferSize(
+                               out_images[t]) + 7) & ~7;
             }
         }
         start += size;
@@ -336,19 +354,22 @@ icetSparseImageSplit(const IceTSparseImage in_image,
 {
     icetSplitParts(in_image, in_image_offset, num_partitions,
                    eventual_num_partitions, ICET_FALSE, out_images, offsets,
-                   "icetSparseImageSplit");
+                   NULL, 0, "icetSparseImageSplit");
 }
 
 void
-icetSparseImageSplitInterlaced(const IceTSparseImage in_image,
-                               IceTSizeType in_image_offset,
-                               IceTInt num_partitions,
-                               IceTSparseImage *out_images,
-                               IceTSizeType *offsets)
+icetSparseImageSplitParts(const IceTSparseImage in_image,
+                          IceTSizeType in_image_offset,
+                          IceTInt num_partitions,
+                          IceTInt eventual_num_partitions,
+                          IceTBoolean interlace,
+                          IceTSparseImage *out_images,
+                          IceTSizeType *offsets)
 {
     icetSplitParts(in_image, in_image_offset, num_partitions,
-                   num_partitions, ICET_TRUE, out_images, offsets,
-                   "icetSparseImageSplitInterlaced");
+                   interlace ? num_partitions : eventual_num_partitions,
+                   interlace, out_images, offsets, NULL, 0,
+                   "icetSparseImageSplitParts");
 }
 
 /* ---- Interlace ---------------------------------------------------------- */
@@ -546,29 +567,69 @@ static IceTSizeType icetAllocBytes(const IceTSparseInput *in,
     return bytes > 0x7FFFFFFF ? -1 : (IceTSizeType)bytes;
 }
 
-static void icetSplitAlloc(const IceTSparseImage in_image,
-                           IceTSizeType in_image_offset,
-                           IceTInt num_partitions,
-                           IceTInt eventual_num_partitions,
-                           IceTBoolean interlace,
-                           IceTEnum out_buffer_pname,
-                           IceTSparseImage *out_images,
-                           IceTSizeType *offsets,
-                           const char *who)
+void
+icetSparseImageSplitAlloc(const IceTSparseImage in_image,
+                          IceTSizeType in_image_offset,
+                          IceTInt num_partitions,
+                          IceTInt eventual_num_partitions,
+                          IceTEnum out_buffer_pname,
+                          IceTSparseImage *out_images,
+                          IceTSizeType *offsets)
 {
+    icetSparseImageSplitPartsAlloc(in_image, in_image_offset, num_partitions,
+                                   eventual_num_partitions, ICET_FALSE,
+                                   ICET_FALSE, out_buffer_pname, out_images,
+                                   offsets);
+}
+
+void
+icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
+                               IceTSizeType in_image_offset,
+                               IceTInt num_partitions,
+                               IceTInt eventual_num_partitions,
+                               IceTBoolean interlace,
+                               IceTBoolean in_place,
+                               IceTEnum out_buffer_pname,
+                               IceTSparseImage *out_images,
+                               IceTSizeType *offsets)
+{
+    static const char who[] = "icetSparseImageSplitAlloc";
     IceTSparseInput in;
     IceTSizeType part_pixels, slot;
+    IceTInt64 pack;
     IceTByte *slots;
     IceTInt i;
+    if (interlace) eventual_num_partitions = num_partitions;
     if (out_images == NULL || offsets == NULL || num_partitions < 2) {
         /* The checks and their errors are the plain split's. */
         icetSplitParts(in_image, in_image_offset, num_partitions,
                        eventual_num_partitions, interlace, out_images,
-                       offsets, who);
+                       offsets, NULL, 0, who);
         return;
     }
     if (!icetInputUsable(in_image, who)) return;
     icetSparseInputInit(&in, in_image);
+    if (in.layered) {
+        /* The parts one after the other: together they hold the input's
+         * records once, and per part at most an image header, the two
+         * run headers of its cut ends and the alignment. */
+        pack = (IceTInt64)in.used_bytes + (IceTInt64)num_partitions
+            *(ICET_IMAGE_HEADER_BYTES + 2*ICET_LAYERED_RUN_HEADER_BYTES + 8);
+        if (pack > 0x7FFFFFFF) {
+            icetRaiseError(ICET_OUT_OF_MEMORY, "%s: %d parts of a %d-byte"
+                           " image do not fit a buffer.", who,
+                           (int)num_partitions, (int)in.used_bytes);
+            return;
+        }
+        slots = (IceTByte *)icetGetStateBuffer(out_buffer_pname,
+                                               (IceTSizeType)pack);
+        if (slots == NULL) return;
+        out_images[0] = in_place ? in_image : icetSparseImageNull();
+        icetSplitParts(in_image, in_image_offset, num_partitions,
+                       eventual_num_partitions, interlace, out_images,
+                       offsets, slots, (IceTSizeType)pack, who);
+        return;
+    }
     part_pixels = icetSparseImageSplitPartitionNumPixels(
         in.num_pixels, num_partitions, eventual_num_partitions);
     slot = icetAllocBytes(&in, part_pixels, 2);
@@ -585,36 +646,10 @@ static void icetSplitAlloc(const IceTSparseImage in_image,
         out_images[i] = icetSparseLike(&in, slots + (size_t)i*slot,
                                        part_pixels, 1);
     }
+    if (in_place) out_images[0] = in_image;
     icetSplitParts(in_image, in_image_offset, num_partitions,
                    eventual_num_partitions, interlace, out_images, offsets,
-                   who);
-}
-
-void
-icetSparseImageSplitAlloc(const IceTSparseImage in_image,
-                          IceTSizeType in_image_offset,
-                          IceTInt num_partitions,
-                          IceTInt eventual_num_partitions,
-                          IceTEnum out_buffer_pname,
-                          IceTSparseImage *out_images,
-                          IceTSizeType *offsets)
-{
-    icetSplitAlloc(in_image, in_image_offset, num_partitions,
-                   eventual_num_partitions, ICET_FALSE, out_buffer_pname,
-                   out_images, offsets, "icetSparseImageSplitAlloc");
-}
-
-void
-icetSparseImageSplitInterlacedAlloc(const IceTSparseImage in_image,
-                                    IceTSizeType in_image_offset,
-                                    IceTInt num_partitions,
-                                    IceTEnum out_buffer_pname,
-                                    IceTSparseImage *out_images,
-                                    IceTSizeType *offsets)
-{
-    icetSplitAlloc(in_image, in_image_offset, num_partitions,
-                   num_partitions, ICET_TRUE, out_buffer_pname, out_images,
-                   offsets, "icetSparseImageSplitInterlacedAlloc");
+                   NULL, 0, who);
 }
 
 IceTSparseImage

@@ -248,16 +248,11 @@ IceTBoolean icetStrategySplitParts(IceTSparseImage image,
         (*offsets)[0] = offset;
         return ICET_TRUE;
     }
+    if (interlace) eventual_parts = num_parts;
     if (icetSparseImageIsLayered(image)) {
-        if (interlace) {
-            icetSparseImageSplitInterlacedAlloc(image, offset, num_parts,
-                                                ICET_SI_PARTS_BUF, *parts,
-                                                *offsets);
-        } else {
-            icetSparseImageSplitAlloc(image, offset, num_parts,
-                                      eventual_parts, ICET_SI_PARTS_BUF,
-                                      *parts, *offsets);
-        }
+        icetSparseImageSplitPartsAlloc(image, offset, num_parts,
+                                       eventual_parts, interlace, ICET_FALSE,
+                                       ICET_SI_PARTS_BUF, *parts, *offsets);
         return icetSparseImageIsNull((*parts)[0]) ? ICET_FALSE : ICET_TRUE;
     }
 
@@ -279,13 +274,8 @@ IceTBoolean icetStrategySplitParts(IceTSparseImage image,
         (*parts)[i] = icetSparseImageAssignBuffer(slots + i*slot_bytes,
                                                   part_pixels, 1);
     }
-    if (interlace) {
-        icetSparseImageSplitInterlaced(image, offset, num_parts, *parts,
-                                       *offsets);
-    } else {
-        icetSparseImageSplit(image, offset, num_parts, eventual_parts,
-                             *parts, *offsets);
-    }
+    icetSparseImageSplitParts(image, offset, num_parts, eventual_parts,
+                              interlace, *parts, *offsets);
     return ICET_TRUE;
 }
 
@@ -453,6 +443,10 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
         from[step] = ranks[(my_index + k - step) % k];
     }
 
+    /* Every part is copied out: cutting part 0 in place would walk its
+     * runs twice (a skip, then the rewrite), and a walk that only reads
+     * run headers waits on memory at every header, where a copy's walk
+     * finds the next header already in cache. */
     if (!icetStrategySplitParts(chain->image, *offset, k, eventual_parts,
                                 interlace, &parts, &offsets)) {
         /* Out of memory (already raised): still trade, with empty images,

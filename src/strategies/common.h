@@ -138,10 +138,10 @@ IceTBoolean icetStrategySplit(IceTSparseImage image,
                               IceTSparseImage **parts,
                               IceTSizeType **offsets);
 
-/* icetStrategySplit, or with interlace (eventual_parts == num_parts) the
- * parts of the interlaced image cut in one pass from image itself
- * (icetSparseImageSplitInterlaced): a strategy with one splitting round
- * gets its interlaced partitions without making the interlaced copy. */
+/* icetStrategySplit, or with interlace (eventual_parts is then num_parts)
+ * the parts of the interlaced image cut in one pass from image itself
+ * (icetSparseImageSplitParts): a strategy with one splitting round gets
+ * its interlaced partitions without making the interlaced copy. */
 IceTBoolean icetStrategySplitParts(IceTSparseImage image,
                                    IceTSizeType offset,
                                    IceTInt num_parts,
