@@ -30,21 +30,28 @@
 #define ICET_RUN_COUNTS_BYTES ((IceTSizeType)(2*sizeof(IceTRunLengthType)))
 
 /* A reader of the runs of a sparse image and a writer of canonical runs,
- * used by split_body.h and cc_composite_body.h (and their hooks). */
+ * used by split_body.h and cc_composite_body.h (and their hooks).
+ *
+ * inactive_left and active_left are not neighbours on purpose: the walks
+ * test "both zero" right after storing one of them, and compilers turn
+ * that test of two adjacent 4-byte fields into one 8-byte load, which
+ * cannot be forwarded from the 4-byte store and stalls until the store
+ * retires (measured: more than half of a classic composite's time). */
 typedef struct {
     const IceTByte *pos;        /* next record, or next run header */
-    const IceTByte *end;        /* end of the input's used bytes */
     IceTSizeType inactive_left; /* of the current run */
-    IceTSizeType active_left;
     IceTSizeType frags_left;    /* layered: fragments of active_left */
+    IceTSizeType active_left;
     IceTSizeType pixels_left;   /* not yet covered by a loaded run */
+    const IceTByte *end;        /* end of the input's used bytes */
     IceTSizeType unit;
 } IceTSparseCursor;
 
+/* inactive and active are apart for the same reason as the cursor's. */
 typedef struct {
     IceTByte *run;              /* header of the open run */
-    IceTByte *out;              /* next byte to write */
     IceTUInt inactive;
+    IceTByte *out;              /* next byte to write */
     IceTUInt active;
     IceTSizeType frags;         /* layered: fragments of the open run */
 } IceTSparseWriter;
