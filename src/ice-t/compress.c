@@ -502,29 +502,25 @@ icetCompressSubImage(const IceTImage image,
     icetTimingCompressEnd();
 }
 
-void
-icetCompressImageRegion(const IceTImage source_image,
-                        IceTInt *source_viewport,
-                        IceTInt *target_viewport,
-                        IceTSizeType width,
-                        IceTSizeType height,
-                        IceTSparseImage compressed_image)
+/* The walk of a region (source_viewport of source_image shown at
+ * target_viewport of a width x height target), after the checks; ICET_FALSE
+ * (raised) if the arguments do not describe one. */
+static IceTBoolean icetRegionWalk(const IceTImage source_image,
+                                  const IceTInt *sv,
+                                  const IceTInt *tv,
+                                  IceTSizeType width,
+                                  IceTSizeType height,
+                                  IceTCompressWalk *walk,
+                                  const char *who)
 {
-    static const char who[] = "icetCompressImageRegion";
-    IceTCompressWalk walk;
-    const IceTSizeType src_width = icetImageGetWidth(source_image);
-    const IceTSizeType src_height = icetImageGetHeight(source_image);
-    const IceTInt *sv = source_viewport;
-    const IceTInt *tv = target_viewport;
-    if (!icetImageUsable(source_image, who)) {
-        icetSparseImageMakeEmpty(compressed_image);
-        return;
-    }
+    IceTSizeType src_width, src_height;
+    if (!icetImageUsable(source_image, who)) return ICET_FALSE;
+    src_width = icetImageGetWidth(source_image);
+    src_height = icetImageGetHeight(source_image);
     if (sv == NULL || tv == NULL || width < 0 || height < 0
         || (IceTInt64)width*height > 0x7FFFFFFF) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: bad viewports or size.", who);
-        icetSparseImageMakeEmpty(compressed_image);
-        return;
+        return ICET_FALSE;
     }
     /* Both rectangles the same size, inside their images (in 64 bits:
      * x + w of caller data may overflow). */
@@ -541,18 +537,72 @@ icetCompressImageRegion(const IceTImage source_image,
                        (int)src_width, (int)src_height,
                        (int)tv[0], (int)tv[1], (int)tv[2], (int)tv[3],
                        (int)width, (int)height);
+        return ICET_FALSE;
+    }
+    walk->source_width = src_width;
+    walk->width = width;
+    walk->region[0] = tv[0];  walk->region[1] = tv[1];
+    walk->region[2] = tv[2];  walk->region[3] = tv[3];
+    walk->source_x = sv[0];   walk->source_y = sv[1];
+    walk->first = 0;
+    walk->count = width*height;
+    return ICET_TRUE;
+}
+
+void
+icetCompressImageRegion(const IceTImage source_image,
+                        IceTInt *source_viewport,
+                        IceTInt *target_viewport,
+                        IceTSizeType width,
+                        IceTSizeType height,
+                        IceTSparseImage compressed_image)
+{
+    static const char who[] = "icetCompressImageRegion";
+    IceTCompressWalk walk;
+    if (!icetRegionWalk(source_image, source_viewport, target_viewport,
+                        width, height, &walk, who)) {
         icetSparseImageMakeEmpty(compressed_image);
         return;
     }
     icetTimingCompressBegin();
-    walk.source_width = src_width;
-    walk.width = width;
-    walk.region[0] = tv[0];  walk.region[1] = tv[1];
-    walk.region[2] = tv[2];  walk.region[3] = tv[3];
-    walk.source_x = sv[0];   walk.source_y = sv[1];
-    walk.first = 0;
-    walk.count = width*height;
     icetCompressWalkImage(source_image, &walk, width, height,
                           compressed_image, who);
+    icetTimingCompressEnd();
+}
+
+void
+icetCompressImageRegionParts(const IceTImage source_image,
+                             const IceTInt *source_viewport,
+                             const IceTInt *target_viewport,
+                             IceTSizeType width,
+                             IceTSizeType height,
+                             IceTInt num_parts,
+                             const IceTSizeType *offsets,
+                             const IceTSizeType *sizes,
+                             IceTSparseImage *parts)
+{
+    static const char who[] = "icetCompressImageRegionParts";
+    IceTCompressWalk walk;
+    IceTInt t;
+    if (!icetRegionWalk(source_image, source_viewport, target_viewport,
+                        width, height, &walk, who)) {
+        for (t = 0; t < num_parts; t++) icetSparseImageMakeEmpty(parts[t]);
+        return;
+    }
+    icetTimingCompressBegin();
+    for (t = 0; t < num_parts; t++) {
+        if (offsets[t] < 0 || sizes[t] < 0
+            || offsets[t] > width*height - sizes[t]) {
+            icetRaiseError(ICET_INVALID_VALUE, "%s: part %d of %d pixels at"
+                           " %d is not in the image.", who, (int)t,
+                           (int)sizes[t], (int)offsets[t]);
+            icetSparseImageMakeEmpty(parts[t]);
+            continue;
+        }
+        walk.first = offsets[t];
+        walk.count = sizes[t];
+        icetCompressWalkImage(source_image, &walk, sizes[t], 1, parts[t],
+                              who);
+    }
     icetTimingCompressEnd();
 }

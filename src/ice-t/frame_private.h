@@ -41,4 +41,21 @@ IceTBoolean icetFrameLayeredDrawAllowed(void);
 void icetFrameLayeredDrawBegin(void);
 void icetFrameLayeredDrawEnd(void);
 
+/* icetGetCompressedTileImage encoded straight into the parts of the cut
+ * icetSplitPartRanges describes (num_parts parts for eventual_parts, or
+ * interlaced): parts[t] (sizes[t] x 1, in slots of state buffer
+ * parts_pname) holds the tile's pixels from offsets[t] on, as a split of
+ * the whole encoding would.  sizes is the caller's scratch of num_parts.
+ * Returns a cleared sparse image of the tile (of the frame's kind) in
+ * ICET_SPARSE_TILE_BUFFER, standing for the whole, or the null image
+ * after an error (raised). */
+IceTSparseImage icetGetCompressedTileImageParts(IceTInt tile,
+                                                IceTInt num_parts,
+                                                IceTInt eventual_parts,
+                                                IceTBoolean interlace,
+                                                IceTEnum parts_pname,
+                                                IceTSparseImage *parts,
+                                                IceTSizeType *offsets,
+                                                IceTSizeType *sizes);
+
 #endif /* ICET_FRAME_PRIVATE_H */

@@ -249,6 +249,21 @@ static inline void icetSparseImageMakeEmpty(IceTSparseImage image)
 IceTSparseImage icetSparseImageUnpackageReceived(IceTVoid *buffer,
                                                  IceTSizeType num_bytes);
 
+/* ---- Encoding straight into parts (compress.c) --------------------------- */
+
+/* icetCompressImageRegion, the target pixels [offsets[t], offsets[t] +
+ * sizes[t]) into parts[t] (a sizes[t] x 1 sparse image) for each t: the
+ * parts a split of the whole encoding would give, without the whole. */
+void icetCompressImageRegionParts(const IceTImage source_image,
+                                  const IceTInt *source_viewport,
+                                  const IceTInt *target_viewport,
+                                  IceTSizeType width,
+                                  IceTSizeType height,
+                                  IceTInt num_parts,
+                                  const IceTSizeType *offsets,
+                                  const IceTSizeType *sizes,
+                                  IceTSparseImage *parts);
+
 /* ---- Splitting (sparse_split.c) ---------------------------------------- */
 
 /* The cut of a single-image strategy's round: icetSparseImageSplit, or
@@ -266,6 +281,15 @@ void icetSparseImageSplitParts(const IceTSparseImage in_image,
                                IceTBoolean interlace,
                                IceTSparseImage *out_images,
                                IceTSizeType *offsets);
+/* Where the parts of that cut lie in an image of num_pixels (offsets from
+ * its first pixel) and their sizes, part by part: what the frame needs to
+ * encode a tile straight into the parts. */
+void icetSplitPartRanges(IceTSizeType num_pixels,
+                         IceTInt num_partitions,
+                         IceTInt eventual_num_partitions,
+                         IceTBoolean interlace,
+                         IceTSizeType *offsets,
+                         IceTSizeType *sizes);
 /* The same into state buffer out_buffer_pname (icetSparseImageSplitAlloc),
  * part 0 over in_image if in_place.  Layered parts are packed one after the
  * other: the buffer is the input's size plus a few headers a part, not a

@@ -221,6 +221,67 @@ static IceTSparseImage icetSparseLike(const IceTSparseInput *in,
                                       IceTSizeType width,
                                       IceTSizeType height);
 
+/* The parts of a split in the image's order: block i of the image is part
+ * t (interlaced, icetInterlaceIndex(i); else i) of `size` pixels.  Each
+ * part is sub_parts eventual parts; the remainder pixels go one per
+ * eventual part, front to back. */
+typedef struct {
+    IceTSizeType num_pixels, sub_parts, per_sub_part, remainder;
+    IceTInt num_partitions;
+    IceTBoolean interlace;
+} IceTPartOrder;
+
+static void icetPartOrderInit(IceTPartOrder *order,
+                              IceTSizeType num_pixels,
+                              IceTInt num_partitions,
+                              IceTInt eventual_num_partitions,
+                              IceTBoolean interlace)
+{
+    order->num_pixels = num_pixels;
+    order->num_partitions = num_partitions;
+    order->interlace = interlace;
+    order->sub_parts = eventual_num_partitions/num_partitions;
+    order->per_sub_part = num_pixels/eventual_num_partitions;
+    order->remainder = num_pixels%eventual_num_partitions;
+}
+
+/* Block i (called for i = 0, 1, ... in turn): its part and size. */
+static IceTSizeType icetPartOrderNext(IceTPartOrder *order, IceTSizeType i,
+                                      IceTSizeType *part)
+{
+    IceTSizeType extra;
+    if (order->interlace) {
+        *part = icetInterlaceIndex(i, order->num_partitions);
+        return icetInterlaceBlockSize(i, order->num_partitions,
+                                      order->num_pixels);
+    }
+    *part = i;
+    extra = order->remainder < order->sub_parts ? order->remainder
+                                                : order->sub_parts;
+    order->remainder -= extra;
+    return order->per_sub_part*order->sub_parts + extra;
+}
+
+void icetSplitPartRanges(IceTSizeType num_pixels,
+                         IceTInt num_partitions,
+                         IceTInt eventual_num_partitions,
+                         IceTBoolean interlace,
+                         IceTSizeType *offsets,
+                         IceTSizeType *sizes)
+{
+    IceTPartOrder order;
+    IceTSizeType start = 0, i, t;
+    icetPartOrderInit(&order, num_pixels, num_partitions,
+                      interlace ? num_partitions : eventual_num_partitions,
+                      interlace);
+    for (i = 0; i < num_partitions; i++) {
+        IceTSizeType size = icetPartOrderNext(&order, i, &t);
+        offsets[t] = start;
+        sizes[t] = size;
+        start += size;
+    }
+}
+
 /* The split of icetSparseImageSplit, or with interlace (one part per
  * eventual part) the interlaced one of icetSparseImageSplitParts.
  * With pack != NULL the outputs (but an in-place part 0) are made here,
@@ -239,7 +300,8 @@ static void icetSplitParts(const IceTSparseImage in_image,
 {
     IceTSparseInput in;
     IceTSparseCursor cursor;
-    IceTSizeType sub_parts, per_sub_part, remainder, start, i;
+    IceTPartOrder order;
+    IceTSizeType start, i;
     IceTSizeType first_size = 0, packed = 0;
     IceTBoolean in_place;
 
@@ -276,28 +338,15 @@ static void icetSplitParts(const IceTSparseImage in_image,
     in_place = icetSparseImageEqual(out_images[0], in_image);
     if (pack != NULL && !in_place) out_images[0] = icetSparseImageNull();
 
-    /* Each part is sub_parts eventual parts; the remainder pixels go one
-     * per eventual part, front to back. */
-    sub_parts = eventual_num_partitions/num_partitions;
-    per_sub_part = in.num_pixels/eventual_num_partitions;
-    remainder = in.num_pixels%eventual_num_partitions;
-
-    /* The parts in the input's order; interlaced, block i of the input is
-     * part icetInterlaceIndex(i), so one pass cuts them all.  Block 0 is
-     * part 0 either way. */
+    /* The parts in the input's order, so one pass cuts them all (block 0
+     * is part 0 either way). */
+    icetPartOrderInit(&order, in.num_pixels, num_partitions,
+                      eventual_num_partitions, interlace);
     icetInputCursor(&in, &cursor);
     start = 0;
     for (i = 0; i < num_partitions; i++) {
-        IceTSizeType t = i, size;
-        if (interlace) {
-            t = icetInterlaceIndex(i, num_partitions);
-            size = icetInterlaceBlockSize(i, num_partitions, in.num_pixels);
-        } else {
-            IceTSizeType extra = remainder < sub_parts ? remainder
-                                                       : sub_parts;
-            size = per_sub_part*sub_parts + extra;
-            remainder -= extra;
-        }
+        IceTSizeType t;
+        IceTSizeType size = icetPartOrderNext(&order, i, &t);
         offsets[t] = in_image_offset + start;
         if (t == 0) {
             first_size = size;

@@ -286,6 +286,79 @@ icetGetCompressedTileImage(IceTInt tile)
     return sparse;
 }
 
+IceTSparseImage
+icetGetCompressedTileImageParts(IceTInt tile,
+                                IceTInt num_parts,
+                                IceTInt eventual_parts,
+                                IceTBoolean interlace,
+                                IceTEnum parts_pname,
+                                IceTSparseImage *parts,
+                                IceTSizeType *offsets,
+                                IceTSizeType *sizes)
+{
+    static const char who[] = "icetGetCompressedTileImageParts";
+    tile_info info;
+    IceTSparseImage whole;
+    IceTImage source;
+    IceTInt source_viewport[4], target_viewport[4];
+    IceTSizeType layers, num_pixels, largest = 0, slot;
+    IceTByte *slots;
+    IceTInt t;
+
+    if (!get_tile_info(tile, &info, who)) return icetSparseImageNull();
+    if (num_parts < 2 || eventual_parts < num_parts
+        || eventual_parts % num_parts != 0) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: %d parts for %d eventual"
+                       " parts.", who, (int)num_parts, (int)eventual_parts);
+        return icetSparseImageNull();
+    }
+    layers = icetFrameLayeredSparseLayers();
+    if (layers >= 0) {
+        whole = icetGetStateBufferSparseLayeredImage(
+            ICET_SPARSE_TILE_BUFFER, info.viewport[2], info.viewport[3], 0);
+    } else {
+        whole = icetGetStateBufferSparseImage(ICET_SPARSE_TILE_BUFFER,
+                                              info.viewport[2],
+                                              info.viewport[3]);
+    }
+    if (icetSparseImageIsNull(whole)) return whole;
+
+    num_pixels = (IceTSizeType)info.viewport[2]*info.viewport[3];
+    icetSplitPartRanges(num_pixels, num_parts, eventual_parts, interlace,
+                        offsets, sizes);
+    for (t = 0; t < num_parts; t++) {
+        if (sizes[t] > largest) largest = sizes[t];
+    }
+    slot = layers >= 0
+        ? icetSparseLayeredImageBufferSize(largest, 1,
+                                           (IceTLayerCount)layers)
+        : icetSparseImageBufferSize(largest, 1);
+    slot = (slot + 7) & ~7;
+    if (slot <= 0 || slot > 0x7FFFFFFF/num_parts) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: %d parts of %d pixels do"
+                       " not fit a buffer.", who, (int)num_parts,
+                       (int)largest);
+        return icetSparseImageNull();
+    }
+    slots = icetGetStateBuffer(parts_pname, slot*num_parts);
+    if (slots == NULL) return icetSparseImageNull();
+    for (t = 0; t < num_parts; t++) {
+        IceTByte *at = slots + (size_t)t*(size_t)slot;
+        parts[t] = layers >= 0
+            ? icetSparseLayeredImageAssignBuffer(at, sizes[t], 1)
+            : icetSparseImageAssignBuffer(at, sizes[t], 1);
+    }
+
+    source = tile_source(&info, source_viewport);
+    if (icetImageIsNull(source)) return whole;  /* the parts stay cleared */
+    shift_viewport(info.region, info.viewport[0], info.viewport[1],
+                   target_viewport);
+    icetCompressImageRegionParts(source, source_viewport, target_viewport,
+                                 info.viewport[2], info.viewport[3],
+                                 num_parts, offsets, sizes, parts);
+    return whole;
+}
+
 void
 icetGetTileImage(IceTInt tile, IceTImage image)
 {

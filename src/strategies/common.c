@@ -32,6 +32,20 @@ void icetChainInit(IceTCompositeChain *chain,
     chain->image = start;
     chain->last_stage = ICET_FALSE;
     chain->blend_next = ICET_FALSE;
+    chain->cut_parts = NULL;
+    chain->cut_offsets = NULL;
+}
+
+void icetChainInitCut(IceTCompositeChain *chain,
+                      IceTEnum pa,
+                      IceTEnum pb,
+                      IceTSparseImage whole,
+                      IceTSparseImage *parts,
+                      IceTSizeType *offsets)
+{
+    icetChainInit(chain, pa, pb, whole);
+    chain->cut_parts = parts;
+    chain->cut_offsets = offsets;
 }
 
 /* Layered images (doc/layered.md) go through the same steps; only their
@@ -443,12 +457,18 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
         from[step] = ranks[(my_index + k - step) % k];
     }
 
-    /* Every part is copied out: cutting part 0 in place would walk its
-     * runs twice (a skip, then the rewrite), and a walk that only reads
-     * run headers waits on memory at every header, where a copy's walk
-     * finds the next header already in cache. */
-    if (!icetStrategySplitParts(chain->image, *offset, k, eventual_parts,
-                                interlace, &parts, &offsets)) {
+    /* Every part is copied out: cutting part 0 in place walks its runs
+     * twice (a skip, then the rewrite) and measured slower than one copy.
+     * Better still, the frame encodes straight into the first cut. */
+    if (chain->cut_parts != NULL) {
+        /* Encoded straight into this cut (icetChainInitCut). */
+        parts = chain->cut_parts;
+        offsets = chain->cut_offsets;
+        chain->cut_parts = NULL;
+        chain->cut_offsets = NULL;
+    } else if (!icetStrategySplitParts(chain->image, *offset, k,
+                                       eventual_parts, interlace, &parts,
+                                       &offsets)) {
         /* Out of memory (already raised): still trade, with empty images,
          * so that the partners do not wait forever. */
         for (step = 1; step < k; step++) {

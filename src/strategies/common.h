@@ -74,6 +74,8 @@ typedef struct {
     IceTSparseImage image;  /* the running result */
     IceTBoolean last_stage; /* see icetChainLastStage */
     IceTBoolean blend_next; /* see icetChainBlendNext */
+    IceTSparseImage *cut_parts;   /* see icetChainInitCut */
+    IceTSizeType *cut_offsets;
 } IceTCompositeChain;
 
 /* start must not live in pa or pb (the input, a part, a received image). */
@@ -81,6 +83,17 @@ void icetChainInit(IceTCompositeChain *chain,
                    IceTEnum pa,
                    IceTEnum pb,
                    IceTSparseImage start);
+/* A chain whose image comes already cut for its first exchange: parts and
+ * offsets are what icetStrategySplitParts would give for that exchange
+ * (the frame encoded the tile straight into them, in ICET_SI_PARTS_BUF,
+ * ICET_SI_PART_HANDLES_BUF and ICET_SI_PART_OFFSETS_BUF), and whole (a
+ * cleared image of the full size) stands for the image they cut. */
+void icetChainInitCut(IceTCompositeChain *chain,
+                      IceTEnum pa,
+                      IceTEnum pb,
+                      IceTSparseImage whole,
+                      IceTSparseImage *parts,
+                      IceTSizeType *offsets);
 /* chain = front over chain. */
 void icetChainAddFront(IceTCompositeChain *chain, IceTSparseImage front);
 /* chain = chain over back. */
@@ -207,6 +220,31 @@ void icetSingleImageCollect(const IceTInt *compose_group,
                             IceTSizeType piece_offset,
                             IceTImage result_image);
 
+/* ---- Encoding straight into the first cut ---------------------------- */
+
+/* Whether strategy's first exchange over group_size members could take its
+ * input already cut, and the cut (num_parts, eventual_parts, interlace as
+ * icetStrategySplitParts takes them): radix-k's first round when it is
+ * the only one or needs no interlaced copy. */
+IceTBoolean icetSingleImageFirstCut(IceTEnum strategy,
+                                    IceTInt group_size,
+                                    IceTInt *num_parts,
+                                    IceTInt *eventual_parts,
+                                    IceTBoolean *interlace);
+/* icetInvokeSingleImageStrategy for an input encoded straight into the
+ * first cut (icetGetCompressedTileImageParts into the buffers named at
+ * icetChainInitCut); whole stands for the image.  Only for a strategy and
+ * group icetSingleImageFirstCut accepted. */
+void icetInvokeSingleImageStrategyCut(IceTEnum strategy,
+                                      const IceTInt *compose_group,
+                                      IceTInt group_size,
+                                      IceTInt image_dest,
+                                      IceTSparseImage whole,
+                                      IceTSparseImage *parts,
+                                      IceTSizeType *offsets,
+                                      IceTSparseImage *result_image,
+                                      IceTSizeType *piece_offset);
+
 /* ---- The strategies ---------------------------------------------------- */
 
 /* Signature of every single-image strategy (see IceTDevStrategySelect.h);
@@ -241,6 +279,17 @@ void icetRadixkCompose(const IceTInt *compose_group, IceTInt group_size,
                        IceTInt image_dest, IceTSparseImage input_image,
                        IceTSparseImage *result_image,
                        IceTSizeType *piece_offset);
+/* Radix-k's first cut (icetSingleImageFirstCut) and radix-k over an input
+ * already cut so (parts and offsets of icetChainInitCut). */
+IceTBoolean icetRadixkFirstCut(IceTInt group_size,
+                               IceTInt *num_parts,
+                               IceTInt *eventual_parts,
+                               IceTBoolean *interlace);
+void icetRadixkComposeCut(const IceTInt *compose_group, IceTInt group_size,
+                          IceTInt image_dest, IceTSparseImage whole,
+                          IceTSparseImage *parts, IceTSizeType *offsets,
+                          IceTSparseImage *result_image,
+                          IceTSizeType *piece_offset);
 void icetRadixkrCompose(const IceTInt *compose_group, IceTInt group_size,
                         IceTInt image_dest, IceTSparseImage input_image,
                         IceTSparseImage *result_image,

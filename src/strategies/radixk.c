@@ -91,6 +91,45 @@ static IceTInt radixkGroupBase(IceTInt pos, IceTInt stride, IceTInt k)
     return pos - radixkDigit(pos, stride, k)*stride;
 }
 
+/* One splitting round cuts the interlaced partitions straight from the
+ * input (icetStrategySplitParts): the interlaced copy would only be cut
+ * again. */
+static IceTBoolean radixkSplitInterlaced(const IceTRadixkPlan *plan)
+{
+    return plan->num_rounds == 1 && plan->num_partitions > 2
+        && icetIsEnabled(ICET_INTERLACE_IMAGES);
+}
+
+IceTBoolean
+icetRadixkFirstCut(IceTInt group_size,
+                   IceTInt *num_parts,
+                   IceTInt *eventual_parts,
+                   IceTBoolean *interlace)
+{
+    IceTRadixkPlan plan;
+    radixkMakePlan(group_size, icetStrategyMagicK(), icetStrategyMaxSplit(),
+                   &plan);
+    if (plan.num_rounds < 1) return ICET_FALSE;
+    *interlace = radixkSplitInterlaced(&plan);
+    /* Several rounds over an interlaced image cut a copy that only the
+     * whole encoding can make. */
+    if (!*interlace && plan.num_partitions > 2
+        && icetIsEnabled(ICET_INTERLACE_IMAGES)) {
+        return ICET_FALSE;
+    }
+    *num_parts = plan.k[0];
+    *eventual_parts = plan.num_partitions;
+    return ICET_TRUE;
+}
+
+static void radixkCompose(const IceTInt *compose_group,
+                          IceTInt group_size,
+                          IceTSparseImage input_image,
+                          IceTSparseImage *cut_parts,
+                          IceTSizeType *cut_offsets,
+                          IceTSparseImage *result_image,
+                          IceTSizeType *piece_offset);
+
 void
 icetRadixkCompose(const IceTInt *compose_group,
                   IceTInt group_size,
@@ -98,6 +137,34 @@ icetRadixkCompose(const IceTInt *compose_group,
                   IceTSparseImage input_image,
                   IceTSparseImage *result_image,
                   IceTSizeType *piece_offset)
+{
+    (void)image_dest;  /* pieces stay spread; the caller collects */
+    radixkCompose(compose_group, group_size, input_image, NULL, NULL,
+                  result_image, piece_offset);
+}
+
+void
+icetRadixkComposeCut(const IceTInt *compose_group,
+                     IceTInt group_size,
+                     IceTInt image_dest,
+                     IceTSparseImage whole,
+                     IceTSparseImage *parts,
+                     IceTSizeType *offsets,
+                     IceTSparseImage *result_image,
+                     IceTSizeType *piece_offset)
+{
+    (void)image_dest;
+    radixkCompose(compose_group, group_size, whole, parts, offsets,
+                  result_image, piece_offset);
+}
+
+static void radixkCompose(const IceTInt *compose_group,
+                          IceTInt group_size,
+                          IceTSparseImage input_image,
+                          IceTSparseImage *cut_parts,
+                          IceTSizeType *cut_offsets,
+                          IceTSparseImage *result_image,
+                          IceTSizeType *piece_offset)
 {
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
     IceTSizeType total = icetSparseImageGetNumPixels(input_image);
@@ -108,8 +175,6 @@ icetRadixkCompose(const IceTInt *compose_group,
     IceTCompositeChain chain;
     IceTSizeType offset = 0;
 
-    (void)image_dest;  /* pieces stay spread; the caller collects */
-
     radixkMakePlan(group_size, icetStrategyMagicK(), icetStrategyMaxSplit(),
                    &plan);
     ranks = icetGetStateBuffer(ICET_SI_GROUP_RANKS_BUF,
@@ -119,12 +184,14 @@ icetRadixkCompose(const IceTInt *compose_group,
         *piece_offset = 0;
         return;
     }
-    /* One splitting round cuts the interlaced partitions straight from
-     * the input (icetStrategySplitParts): the interlaced copy would only
-     * be cut again. */
-    split_interlaced = plan.num_rounds == 1 && plan.num_partitions > 2
-        && icetIsEnabled(ICET_INTERLACE_IMAGES);
-    if (split_interlaced) {
+    split_interlaced = radixkSplitInterlaced(&plan);
+    if (cut_parts != NULL) {
+        /* Already cut as icetRadixkFirstCut said (never the interlaced
+         * copy). */
+        icetChainInitCut(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
+                         input_image, cut_parts, cut_offsets);
+        interlaced = ICET_FALSE;
+    } else if (split_interlaced) {
         icetChainInit(&chain, ICET_SI_RESULT_BUF_A, ICET_SI_RESULT_BUF_B,
                       input_image);
         interlaced = ICET_FALSE;

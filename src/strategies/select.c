@@ -109,12 +109,73 @@ static IceTBoolean groupValid(const IceTInt *compose_group,
     return ICET_TRUE;
 }
 
+IceTBoolean
+icetSingleImageFirstCut(IceTEnum strategy,
+                        IceTInt group_size,
+                        IceTInt *num_parts,
+                        IceTInt *eventual_parts,
+                        IceTBoolean *interlace)
+{
+    if (strategy != ICET_SINGLE_IMAGE_STRATEGY_RADIXK || group_size < 2) {
+        return ICET_FALSE;
+    }
+    return icetRadixkFirstCut(group_size, num_parts, eventual_parts,
+                              interlace);
+}
+
+/* icetInvokeSingleImageStrategy, or with parts != NULL its variant for an
+ * input already cut (icetInvokeSingleImageStrategyCut). */
+static void invokeSingleImage(IceTEnum strategy,
+                              const IceTInt *compose_group,
+                              IceTInt group_size,
+                              IceTInt image_dest,
+                              IceTSparseImage input_image,
+                              IceTSparseImage *parts,
+                              IceTSizeType *offsets,
+                              IceTSparseImage *result_image,
+                              IceTSizeType *piece_offset);
+
 void
 icetInvokeSingleImageStrategy(IceTEnum strategy,
                               const IceTInt *compose_group,
                               IceTInt group_size,
                               IceTInt image_dest,
                               IceTSparseImage input_image,
+                              IceTSparseImage *result_image,
+                              IceTSizeType *piece_offset)
+{
+    invokeSingleImage(strategy, compose_group, group_size, image_dest,
+                      input_image, NULL, NULL, result_image, piece_offset);
+}
+
+void
+icetInvokeSingleImageStrategyCut(IceTEnum strategy,
+                                 const IceTInt *compose_group,
+                                 IceTInt group_size,
+                                 IceTInt image_dest,
+                                 IceTSparseImage whole,
+                                 IceTSparseImage *parts,
+                                 IceTSizeType *offsets,
+                                 IceTSparseImage *result_image,
+                                 IceTSizeType *piece_offset)
+{
+    if (strategy != ICET_SINGLE_IMAGE_STRATEGY_RADIXK || group_size < 2
+        || parts == NULL || offsets == NULL) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "Only radix-k over two or"
+                       " more ranks takes an input already cut.");
+        return;
+    }
+    invokeSingleImage(strategy, compose_group, group_size, image_dest,
+                      whole, parts, offsets, result_image, piece_offset);
+}
+
+static void invokeSingleImage(IceTEnum strategy,
+                              const IceTInt *compose_group,
+                              IceTInt group_size,
+                              IceTInt image_dest,
+                              IceTSparseImage input_image,
+                              IceTSparseImage *parts,
+                              IceTSizeType *offsets,
                               IceTSparseImage *result_image,
                               IceTSizeType *piece_offset)
 {
@@ -161,9 +222,15 @@ icetInvokeSingleImageStrategy(IceTEnum strategy,
         return;
     }
 
-    single_image_strategies[index].compose(compose_group, group_size,
-                                           image_dest, input_image,
-                                           result_image, piece_offset);
+    if (parts != NULL) {
+        icetRadixkComposeCut(compose_group, group_size, image_dest,
+                             input_image, parts, offsets, result_image,
+                             piece_offset);
+    } else {
+        single_image_strategies[index].compose(compose_group, group_size,
+                                               image_dest, input_image,
+                                               result_image, piece_offset);
+    }
     icetStrategySetLayered(ICET_FALSE);
 }
 

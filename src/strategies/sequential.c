@@ -78,10 +78,36 @@ IceTImage icetSequentialCompose(void)
         const IceTInt height = tiles[4*tile + 3];
         const IceTInt display = displays[tile];
         IceTInt dest = icetFindRankInGroup(group, rank_count, display);
-        IceTSparseImage input = icetGetCompressedTileImage(tile);
+        IceTSparseImage input;
         IceTSparseImage piece;
         IceTSizeType offset = 0;
         IceTSizeType num_pixels;
+        IceTSparseImage *cut_parts = NULL;
+        IceTSizeType *cut_offsets = NULL;
+        IceTInt num_parts = 0, eventual = 0;
+        IceTBoolean interlace = ICET_FALSE;
+
+        /* Encoded straight into the strategy's first cut where it takes
+         * one: no whole encoding to be cut again. */
+        if (dest >= 0
+            && icetSingleImageFirstCut(si_strategy, rank_count, &num_parts,
+                                       &eventual, &interlace)) {
+            cut_parts = icetGetStateBuffer(ICET_SI_PART_HANDLES_BUF,
+                (IceTSizeType)(num_parts*sizeof(IceTSparseImage)));
+            cut_offsets = icetGetStateBuffer(ICET_SI_PART_OFFSETS_BUF,
+                (IceTSizeType)(num_parts*sizeof(IceTSizeType)));
+        }
+        if (cut_parts != NULL && cut_offsets != NULL) {
+            IceTSizeType *sizes = icetGetStateBuffer(ICET_SI_CHECK_BUF,
+                (IceTSizeType)(num_parts*sizeof(IceTSizeType)));
+            input = sizes == NULL ? icetSparseImageNull()
+                : icetGetCompressedTileImageParts(tile, num_parts, eventual,
+                      interlace, ICET_SI_PARTS_BUF, cut_parts, cut_offsets,
+                      sizes);
+        } else {
+            cut_parts = NULL;
+            input = icetGetCompressedTileImage(tile);
+        }
 
         if (icetSparseImageIsNull(input) || dest < 0) {
             icetRaiseError(ICET_SANITY_CHECK_FAIL,
@@ -92,8 +118,14 @@ IceTImage icetSequentialCompose(void)
         /* Collected pieces are blended first: their last merges may
          * blend (common.h). */
         icetStrategySetBlendPieces(collect);
-        icetInvokeSingleImageStrategy(si_strategy, group, rank_count, dest,
-                                      input, &piece, &offset);
+        if (cut_parts != NULL) {
+            icetInvokeSingleImageStrategyCut(si_strategy, group, rank_count,
+                                             dest, input, cut_parts,
+                                             cut_offsets, &piece, &offset);
+        } else {
+            icetInvokeSingleImageStrategy(si_strategy, group, rank_count,
+                                          dest, input, &piece, &offset);
+        }
         icetStrategySetBlendPieces(ICET_FALSE);
         num_pixels = icetSparseImageGetNumPixels(piece);
 
