@@ -103,6 +103,86 @@ static inline IceTSizeType icetLayeredCount(const IceTByte *cp,
     return n;
 }
 
+/* A pixel's whole record for up to ICET_LAYERED_FIXED_MAX layers, in loops
+ * of L steps and no branch on the data: the counts of a scene's pixels
+ * differ at random, and a loop that stops at the first empty fragment
+ * mispredicts its exit at nearly every pixel.  The empty fragments are
+ * found as a bit mask, all L fragments are copied (the ones past the count
+ * lie in the record's share of the bound and the next record overwrites
+ * them), and the checks of icetLayeredCount are masks cut to the count.
+ * Measured (one rank, 1920x1080, counts uniform in 1..L): encoding 25-30%
+ * faster at L = 2 and 4; at L = 8 copying all of them costs more than the
+ * mispredictions, and a mask count followed by a copy loop of n was slower
+ * still, so more layers keep icetLayeredCount's loop. */
+#define ICET_LAYERED_FIXED_MAX 4
+#if defined(__GNUC__)
+#define icetLowestSetBit(x) __builtin_ctz(x)
+#else
+static int icetLowestSetBit(unsigned x)    /* x != 0 */
+{
+    int n = 0;
+    while (!(x & 1u)) {
+        x >>= 1;
+        n++;
+    }
+    return n;
+}
+#endif
+ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
+                                                 const IceTByte *cp,
+                                                 const IceTByte *dp,
+                                                 IceTSizeType *num,
+                                                 const IceTSizeType color_bytes,
+                                                 const IceTSizeType alpha_offset,
+                                                 const int is_float)
+{
+    const IceTSizeType frag = color_bytes + 4;
+    const IceTSizeType layers = icet_layers;
+    IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
+    unsigned empty, bad = 0, order = 0, ties = 0, live;
+    IceTFloat prev;
+    IceTSizeType n, i;
+    if (layers > ICET_LAYERED_FIXED_MAX) {
+        n = icetLayeredCount(cp, dp, color_bytes, alpha_offset, is_float);
+        for (i = 0; i < n; i++) {
+            memcpy(rec + i*frag, cp + i*color_bytes, (size_t)color_bytes);
+            memcpy(rec + i*frag + color_bytes, dp + 4*i, 4);
+        }
+        icetStoreLayerCount(out, n);
+        *num = n;
+        return rec + n*frag;
+    }
+    empty = 1u << layers;
+    for (i = 0; i < layers; i++) {
+        const IceTByte *alpha = cp + i*color_bytes + alpha_offset;
+        const unsigned zero = is_float ? (unsigned)(icetLoadF32(alpha) == 0.0f)
+                                       : (unsigned)(*alpha == 0);
+        empty |= zero << i;
+    }
+    n = (IceTSizeType)icetLowestSetBit(empty);
+    for (i = 0; i < layers; i++) {
+        memcpy(rec + i*frag, cp + i*color_bytes, (size_t)color_bytes);
+        memcpy(rec + i*frag + color_bytes, dp + 4*i, 4);
+    }
+    prev = icetLoadF32(dp);
+    bad = (unsigned)!(prev >= 0.0f && prev <= 1.0f);
+    for (i = 1; i < layers; i++) {
+        const IceTFloat d = icetLoadF32(dp + 4*i);
+        const unsigned ok = (unsigned)(d >= 0.0f) & (unsigned)(d <= 1.0f);
+        bad |= (ok ^ 1u) << i;
+        order |= (ok & (unsigned)(d < prev)) << i;
+        ties |= (ok & (unsigned)(d == prev)) << i;
+        prev = d;
+    }
+    live = (1u << n) - 1u;
+    if (bad & live) icet_layered_bad_depth = 1;
+    if (order & live) icet_layered_bad_order = 1;
+    if (ties & live) icet_layered_ties = 1;
+    icetStoreLayerCount(out, n);
+    *num = n;
+    return rec + n*frag;
+}
+
 /* Z_BUFFER with layered input: the front-most fragment is the pixel. */
 static inline int icetLayeredFrontActive(const IceTByte *cp,
                                          const IceTByte *dp,
@@ -140,7 +220,8 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
 #define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
     ((n) = icetLayeredCount((cp), (dp), 4, 3, 0))
-#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
+#define ICETC_PUT_RECORD(out, cp, dp, n) \
+    ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), 4, 3, 0))
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFloat
@@ -153,7 +234,8 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
 #define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
     ((n) = icetLayeredCount((cp), (dp), 16, 12, 1))
-#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
+#define ICETC_PUT_RECORD(out, cp, dp, n) \
+    ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), 16, 12, 1))
 #include "compress_body.h"
 
 /* One layer (the common case): every active pixel has exactly one

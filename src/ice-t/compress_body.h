@@ -33,6 +33,11 @@
  *                         stays 1).
  *   ICETC_WRITE_FRAGMENT_COUNT(out, n)  writes the record's count and
  *                         advances out (default none).
+ *   ICETC_PUT_RECORD(out, cp, dp, n)  writes a whole record at out, sets n
+ *                         to its fragment count and advances out past it
+ *                         (replaces the two hooks above and the copy loop;
+ *                         it may write up to a pixel's worth of fragments,
+ *                         the record's share of the bound, past its end).
  * A record is, for each of its n fragments, colour bytes then depth bytes.
  * Classic records made of one array only (colour-only or depth-only) are
  * copied a whole active stretch per memcpy.
@@ -181,6 +186,9 @@ static IceTByte *ICETC_FUNCTION(const IceTCompressWalk *walk, IceTByte *out)
                 } else {
                     do {
                         IceTSizeType num_fragments = 1;
+#ifdef ICETC_PUT_RECORD
+                        ICETC_PUT_RECORD(out, cp, dp, num_fragments);
+#else
                         IceTSizeType f;
                         ICETC_COUNT_FRAGMENTS(cp, dp, num_fragments);
                         ICETC_WRITE_FRAGMENT_COUNT(out, num_fragments);
@@ -192,6 +200,7 @@ static IceTByte *ICETC_FUNCTION(const IceTCompressWalk *walk, IceTByte *out)
                                    (ICETC_DEPTH_BYTES));
                             out += (ICETC_DEPTH_BYTES);
                         }
+#endif
                         fragments += num_fragments;
                         k++;
                         cp += color_step;
@@ -229,5 +238,6 @@ static IceTByte *ICETC_FUNCTION(const IceTCompressWalk *walk, IceTByte *out)
 #undef ICETC_WRITE_RUN_EXTRA
 #undef ICETC_COUNT_FRAGMENTS
 #undef ICETC_WRITE_FRAGMENT_COUNT
+#undef ICETC_PUT_RECORD
 #undef ICETC_LAYERED_
 #undef ICETC_CONTIGUOUS_
