@@ -32,18 +32,57 @@ static IceTInt get_int(IceTEnum pname)
     return value;
 }
 
-/* Checks that apply to both frame calls; nothing is changed on failure. */
-static IceTBoolean frame_allowed(const char *who)
+/* A frame call from inside a frame (a draw callback) is refused at once,
+ * without a collective: the ranks are in the middle of the outer frame. */
+static IceTBoolean frame_not_nested(const char *who)
 {
     IceTBoolean drawing = ICET_FALSE;
-    IceTEnum strategy = 0, mode = 0, dformat = 0;
-
     icetGetBooleanv(ICET_IS_DRAWING_FRAME, &drawing);
     if (drawing) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s called while drawing a frame.", who);
         return ICET_FALSE;
     }
+    return ICET_TRUE;
+}
+
+/* Every rank's checks of a frame call, agreed before any rank goes on:
+ * ICET_TRUE if all passed.  A rank whose own checks passed raises
+ * ICET_INVALID_OPERATION when another's did not (that rank has raised its
+ * own error), so every rank leaves the call with an error and none waits
+ * in a collective that the others never reach.  One allgather of an int
+ * per rank, whatever the frame. */
+#define FRAME_AGREE_STACK 256
+static IceTBoolean frame_agree(IceTBoolean ok, const char *who)
+{
+    IceTInt ranks = get_int(ICET_NUM_PROCESSES), i, mine = ok ? 1 : 0;
+    IceTInt stack[FRAME_AGREE_STACK];
+    IceTInt *all = stack;
+    if (ranks <= 1) return ok;
+    if (ranks > FRAME_AGREE_STACK) {
+        all = icetGetStateBuffer(ICET_STRATEGY_BUFFER_15,
+                    (IceTSizeType)(sizeof(IceTInt)*(size_t)ranks));
+        if (all == NULL) return ICET_FALSE;   /* raised */
+    }
+    icetCommAllgather(&mine, 1, ICET_INT, all);
+    for (i = 0; i < ranks; i++) {
+        if (all[i] != 1) {
+            if (ok) {
+                icetRaiseError(ICET_INVALID_OPERATION, "%s: rank %d refused"
+                               " its arguments or state; no frame is drawn.",
+                               who, (int)i);
+            }
+            return ICET_FALSE;
+        }
+    }
+    return ok;
+}
+
+/* Checks that apply to both frame calls; nothing is changed on failure. */
+static IceTBoolean frame_allowed(const char *who)
+{
+    IceTEnum strategy = 0, mode = 0, dformat = 0;
+
     icetGetEnumv(ICET_STRATEGY, &strategy);
     if (!icetStrategyValid(strategy)) {
         icetRaiseError(ICET_INVALID_ENUM, "%s: strategy not defined.", who);
@@ -247,15 +286,18 @@ icetDrawFrame(const IceTDouble *projection_matrix,
               const IceTFloat *background_color)
 {
     const IceTVoid **callback;
+    IceTBoolean ok;
 
-    if (!frame_allowed("icetDrawFrame")) return icetImageNull();
+    if (!frame_not_nested("icetDrawFrame")) return icetImageNull();
+    ok = frame_allowed("icetDrawFrame");
     callback = icetUnsafeStateGetPointer(ICET_DRAW_FUNCTION);
-    if ((callback == NULL || callback[0] == NULL)
+    if (ok && (callback == NULL || callback[0] == NULL)
         && icetFrameLayeredCallback() == NULL) {
         icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
-        return icetImageNull();
+        ok = ICET_FALSE;
     }
-    if (!icetFrameLayeredDrawAllowed()) return icetImageNull();
+    if (ok && !icetFrameLayeredDrawAllowed()) ok = ICET_FALSE;
+    if (!frame_agree(ok, "icetDrawFrame")) return icetImageNull();
     begin_frame(projection_matrix, modelview_matrix, background_color);
     icetStateSetBoolean(ICET_PRE_RENDERED, ICET_FALSE); /* the callback draws */
     icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL); /* set per render */
@@ -279,36 +321,41 @@ icetCompositeImage(const IceTVoid *color_buffer,
     IceTInt global[4] = { 0, 0, 0, 0 };
     IceTInt buffer_rect[4];
     IceTInt valid[4];
-    IceTImage buffers;
+    IceTImage buffers = icetImageNull();
+    IceTBoolean ok;
 
-    if (!frame_allowed("icetCompositeImage")) return icetImageNull();
+    if (!frame_not_nested("icetCompositeImage")) return icetImageNull();
+    ok = frame_allowed("icetCompositeImage");
     icetGetEnumv(ICET_COLOR_FORMAT, &cformat);
     icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
-    if ((cformat != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
-        || (dformat != ICET_IMAGE_DEPTH_NONE && depth_buffer == NULL)) {
+    if (ok && ((cformat != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
+               || (dformat != ICET_IMAGE_DEPTH_NONE && depth_buffer == NULL))) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "icetCompositeImage: a buffer is needed for every"
                        " format that is not NONE (colour %p, depth %p).",
                        color_buffer, depth_buffer);
-        return icetImageNull();
+        ok = ICET_FALSE;
     }
-    if (valid_pixels_viewport != NULL
+    if (ok && valid_pixels_viewport != NULL
         && (valid_pixels_viewport[2] < 0 || valid_pixels_viewport[3] < 0)) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "icetCompositeImage: valid pixels viewport of"
                        " negative size %dx%d.", (int)valid_pixels_viewport[2],
                        (int)valid_pixels_viewport[3]);
-        return icetImageNull();
+        ok = ICET_FALSE;
     }
 
-    begin_frame(projection_matrix, modelview_matrix, background_color);
-    icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
-    icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE); /* caller's buffers */
-    buffers = icetFrameCallerBuffers(global[2], global[3], color_buffer,
-                                     depth_buffer);
-    if (icetImageIsNull(buffers)) {
-        icetTimingDrawFrameEnd();
-        return buffers;
+    if (ok) {
+        begin_frame(projection_matrix, modelview_matrix, background_color);
+        icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
+        icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE); /* caller's */
+        /* May refuse (a layered image too large to address): agreed too. */
+        buffers = icetFrameCallerBuffers(global[2], global[3], color_buffer,
+                                         depth_buffer);
+    }
+    if (!frame_agree(ok && !icetImageIsNull(buffers), "icetCompositeImage")) {
+        if (ok) icetTimingDrawFrameEnd();
+        return icetImageNull();
     }
     if (valid_pixels_viewport != NULL) {
         /* Buffer coordinates: clip to the buffer, then move onto the

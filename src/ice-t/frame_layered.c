@@ -200,11 +200,12 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
     IceTImage image;
 
     icetGetIntegerv(ICET_NUM_PROCESSES, &ranks);
-    if (!layered_settings_valid(who)) return icetImageNull();
 
     /* Everyone's count: tells whether merged counts can overflow, and
-     * stops every rank together when one was given bad arguments. */
-    mine = own_count(color_buffer, depth_buffer, num_layers, who);
+     * stops every rank together when one was given bad arguments or has
+     * settings that cannot take layered images. */
+    mine = layered_settings_valid(who)
+         ? own_count(color_buffer, depth_buffer, num_layers, who) : -1;
     counts = icetGetStateBuffer(LAYERED_COUNTS_BUF,
                     (IceTSizeType)(sizeof(IceTInt)*(size_t)ranks));
     if (counts == NULL) return icetImageNull();
