@@ -248,6 +248,56 @@ static void copy_ranges(void)
     th_config_end();
 }
 
+/* A whole copy of a layered image whose runs include a zero-length one
+ * (validation accepts them) into an output sized by
+ * icetSparseLayeredImageBufferSize: the copy is canonical and stays inside
+ * the output (a raw copy of the used bytes wrote 12 bytes past it). */
+static void copy_zero_length_run(void)
+{
+    const IceTLayerCount one = 1;
+    const float fragment[5] = { 0.25f, 0.5f, 0.125f, 0.5f, 0.75f };
+    su_bytes in, want;
+    IceTSparseImage src, out;
+    IceTSizeType bound;
+    unsigned char *buffer, *copy;
+    size_t i, guard_bad = 0;
+    th_config("layered whole copy of zero-length runs stays in its bound");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_FLOAT,
+             ICET_IMAGE_DEPTH_FLOAT);
+    su_header(&in, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_FLOAT,
+              ICET_IMAGE_DEPTH_FLOAT, 1, 1, 1);
+    su_u32(&in, 0); su_u32(&in, 0); su_u32(&in, 0);     /* (0,0) no frags */
+    su_u32(&in, 0); su_u32(&in, 1); su_u32(&in, 1);
+    su_raw(&in, &one, sizeof(one));
+    su_raw(&in, fragment, sizeof(fragment));
+    su_finish(&in);
+    copy = su_alloc(in.n);
+    memcpy(copy, in.b, in.n);
+    src = icetSparseImageNull();
+    src.opaque_internals = copy;
+
+    bound = icetSparseLayeredImageBufferSize(1, 1, 1);
+    buffer = su_alloc((size_t)bound + 64);
+    memset(buffer, 0xA5, (size_t)bound + 64);
+    out = icetSparseLayeredImageAssignBuffer(buffer, 1, 1);
+    icetSparseImageCopyPixels(src, 0, 1, out);
+    TH_CHECK_NO_ICET_ERROR();
+    for (i = (size_t)bound; i < (size_t)bound + 64; i++) {
+        if (buffer[i] != 0xA5) guard_bad++;
+    }
+    TH_CHECK(guard_bad == 0, "%d bytes written past the %d-byte bound",
+             (int)guard_bad, (int)bound);
+    su_header(&want, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_FLOAT,
+              ICET_IMAGE_DEPTH_FLOAT, 1, 1, 1);
+    su_u32(&want, 0); su_u32(&want, 1); su_u32(&want, 1);
+    su_raw(&want, &one, sizeof(one));
+    su_raw(&want, fragment, sizeof(fragment));
+    su_finish(&want);
+    SU_CHECK_SPARSE(out, &want);
+    su_end();
+    th_config_end();
+}
+
 /* Merge: fragments by depth, ties by colour bytes, either argument order
  * the same bytes; then the blend of the merged pixel. */
 static void merge(void)
@@ -333,6 +383,7 @@ int t_layered_bytes(void)
     example_bytes();
     depth_errors();
     copy_ranges();
+    copy_zero_length_run();
     merge();
     return th_failures() == 0 ? 0 : 1;
 }

@@ -161,10 +161,14 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
         return;
     }
 
-    if (in_offset == 0 && num_pixels == in.num_pixels) {
-        /* The whole image: its bytes are already the answer. */
+    if (in_offset == 0 && num_pixels == in.num_pixels && !in.layered) {
+        /* The whole image: its bytes are already the answer.  (Not for a
+         * layered one: its used bytes have no bound by pixel count, and
+         * zero-length runs, which validation accepts, could make them
+         * more than an output sized by icetSparseLayeredImageBufferSize
+         * holds; the walk below writes canonical runs, which fit.) */
         if (icetSparseImageEqual(in_image, out_image)) return;
-        if (!in.layered && (IceTInt64)in.used_bytes
+        if ((IceTInt64)in.used_bytes
                 > icetSparseBoundBytes(in.record_bytes, in.num_pixels)) {
             icetSparseCorrupt(who);
             icetSparseImageMakeEmpty(out_image);
@@ -182,7 +186,14 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
         return;
     }
 
-    if (!icetPrepareLike(&in, out_image, num_pixels, 1, who)) {
+    if (in_offset == 0 && num_pixels == in.num_pixels) {
+        /* A whole layered image keeps its shape (and is its own copy). */
+        if (icetSparseImageEqual(in_image, out_image)) return;
+        if (!icetPrepareLike(&in, out_image, in.width, in.height, who)) {
+            icetSparseImageMakeEmpty(out_image);
+            return;
+        }
+    } else if (!icetPrepareLike(&in, out_image, num_pixels, 1, who)) {
         icetSparseImageMakeEmpty(out_image);
         return;
     }
