@@ -40,6 +40,7 @@
 #include "common.h"
 #include "tile_exchange.h"
 #include "tile_masks.h"
+#include "../ice-t/sparse_records.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -279,7 +280,7 @@ static IceTSparseImage copy_sparse(IceTSparseImage image, IceTEnum pname)
     copy = icetGetStateBuffer(pname, size);
     if (copy == NULL) return icetSparseImageNull();
     memcpy(copy, bytes, (size_t)size);
-    return icetSparseImageUnpackageFromReceive(copy);
+    return icetSparseImageUnpackageReceived(copy, size);
 }
 
 /* The receiver waits for an image of the tile's size whatever happens

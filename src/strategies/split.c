@@ -391,6 +391,7 @@ static IceTSparseImage recv_blended(IceTSizeType width, IceTSizeType height,
     IceTEnum blended_color = ICET_IMAGE_COLOR_NONE;
     IceTInt64 bound;
     IceTVoid *buffer;
+    IceTSizeType num_bytes = 0;
     IceTSparseImage image = icetSparseImageNull();
 
     icetGetEnumv(ICET_COLOR_FORMAT, &blended_color); /* of this frame */
@@ -399,8 +400,10 @@ static IceTSparseImage recv_blended(IceTSizeType width, IceTSizeType height,
                                ICET_SPLIT_COLLECT_TAG,
                                bound > 0x7FFFFFFF ? 0x7FFFFFFF
                                                   : (IceTSizeType)bound,
-                               NULL);
-    if (buffer != NULL) image = icetSparseImageUnpackageFromReceive(buffer);
+                               &num_bytes);
+    if (buffer != NULL) {
+        image = icetSparseImageUnpackageReceived(buffer, num_bytes);
+    }
     if (!icetSparseImageIsNull(image)
         && (icetSparseImageIsLayered(image)
             || icetSparseImageGetWidth(image) != width

@@ -123,7 +123,7 @@ IceTSparseImage icetTileStorePut(IceTTileStore *store, IceTInt entry,
     copy = icetTileStoreReserve(store, entry, size);
     if (copy == NULL) return icetSparseImageNull();
     memcpy(copy, bytes, (size_t)size);
-    stored = icetSparseImageUnpackageFromReceive(copy);
+    stored = icetSparseImageUnpackageReceived(copy, size);
     if (icetSparseImageIsNull(stored)) icetTileStoreDrop(store, entry);
     return stored;
 }

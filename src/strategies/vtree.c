@@ -38,6 +38,7 @@
 #include "common.h"
 #include "tile_exchange.h"
 #include "tile_masks.h"
+#include "../ice-t/sparse_records.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -196,7 +197,7 @@ static IceTSparseImage start_image(vtree_plan *p, IceTInt tile,
     }
     /* The tile image buffer is rewritten for the next tile. */
     memcpy(slot, bytes, (size_t)size);
-    return icetSparseImageUnpackageFromReceive(slot);
+    return icetSparseImageUnpackageReceived(slot, size);
 }
 
 /* This rank's current image of the tile. */
