@@ -383,6 +383,22 @@ static void overflow_switch(void)
                  (double)last, (double)da[154]);
     }
     icetLayeredResetOverflow();
+
+    /* The same pixels in a frame whose gathered counts said nothing could
+     * overflow (a peer sent more than it declared): the same cut, not a
+     * count that wrapped to 300 - 256 = 44 over 300 fragments. */
+    icetLayeredSetOverflowCheck(ICET_FALSE);
+    cut = icetCompressedCompressedCompositeAlloc(big_a, big_b,
+                                                 ICET_STRATEGY_BUFFER_4);
+    icetLayeredSetOverflowCheck(ICET_TRUE);
+    TH_CHECK_NO_ICET_ERROR();
+    bcut = su_sparse_bytes(cut, &ncut);
+    if (TH_CHECK(ncut == 28 + 12 + 1 + 255*8, "unchecked merge: size %d",
+                 (int)ncut)) {
+        TH_CHECK_INT(bcut[28 + 8], 255);
+        TH_CHECK_INT(bcut[28 + 12], 255);
+    }
+    icetLayeredResetOverflow();
     su_end();
     th_config_end();
 }

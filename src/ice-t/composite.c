@@ -221,9 +221,13 @@ void icetLayeredSetOverflowCheck(IceTBoolean check)
 
 /* Merges the next k records of f and b (both active) into w.  color_bytes
  * and check are constants at every call, so each instantiation has its
- * own loop: check == 0 (no merged count can exceed IceTLayerCount) drops
- * the per-pixel overflow test.  Cursors live in locals: the copies write
- * bytes, which the compiler must assume could alias the structs. */
+ * own loop.  check == 0: the allgathered layer counts say no merged count
+ * can exceed IceTLayerCount, so an overflow is not noted for the frame's
+ * report; the cut itself stays, a predictable branch, because a peer may
+ * send more fragments than it declared, and a count that wrapped would
+ * no longer describe its record (the decoder would read past it).
+ * Cursors live in locals: the copies write bytes, which the compiler must
+ * assume could alias the structs. */
 ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
                                                 IceTSparseCursor *b,
                                                 IceTSparseWriter *w,
@@ -297,11 +301,11 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         ef = pf + nf*frag;
         eb = pb + nb*frag;
         total = nf + nb;
-        if (check && (IceTInt64)total > ICET_LAYER_COUNT_MAX) {
+        if ((IceTInt64)total > ICET_LAYER_COUNT_MAX) {
             /* Keeps the front-most fragments that fit. */
             IceTSizeType written;
             total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
-            overflow = ICET_TRUE;
+            if (check) overflow = ICET_TRUE;
             for (written = 0; written < total; written++) {
                 if (pb < eb && (pf >= ef
                                 || icetFragmentBefore(pb, pf, color_bytes))) {
