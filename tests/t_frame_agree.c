@@ -38,9 +38,9 @@ static void frame_setup(void)
     icetAddTile(0, 0, W, H, 0);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
     icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_RADIXK);
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+    TH_MODE(BLEND);
+    TH_COLOR(RGBA_FLOAT);
+    TH_DEPTH(NONE);
     icetEnable(ICET_ORDERED_COMPOSITE);
     {
         IceTInt order[64];
@@ -66,7 +66,7 @@ static void good_classic_frame(const char *after)
         color[4*p + 2] = 0.0f;
         color[4*p + 3] = alpha;
     }
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_NONE);
+    TH_DEPTH(NONE);
     image = icetCompositeImage(color, NULL, NULL, NULL, NULL, bg);
     TH_CHECK_NO_ICET_ERROR();
     if (th_rank() == 0) {
@@ -157,7 +157,7 @@ static void layered_bad_viewport(void)
     IceTImage image;
     th_config("layered: one rank's negative valid-pixels viewport");
     frame_setup();
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     icetDiagnostics(ICET_DIAG_OFF);
     image = layered_frame(1, th_rank() == bad_rank() ? negative : NULL);
     TH_CHECK_ICET_ERROR(expected_error(ICET_INVALID_VALUE,
@@ -177,7 +177,7 @@ static void layered_too_large(void)
     frame_setup();
     icetResetTiles();
     icetAddTile(0, 0, 4096, 2100, 0);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     icetDiagnostics(ICET_DIAG_OFF);
     image = layered_frame(th_rank() == bad_rank()
                               ? (IceTInt)ICET_LAYER_COUNT_MAX : 1, NULL);
@@ -201,7 +201,7 @@ static void layered_other_format(IceTEnum color_format, IceTEnum depth_format,
     IceTImage image;
     th_config("layered: one rank with %s", what);
     frame_setup();
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    TH_DEPTH(FLOAT);
     if (th_rank() == bad_rank()) {
         icetSetColorFormat(color_format);
         icetSetDepthFormat(depth_format);

@@ -122,42 +122,8 @@ icetRadixkFirstCut(IceTInt group_size,
     return ICET_TRUE;
 }
 
-static void radixkCompose(const IceTInt *compose_group,
-                          IceTInt group_size,
-                          IceTSparseImage input_image,
-                          IceTSparseImage *cut_parts,
-                          IceTSizeType *cut_offsets,
-                          IceTSparseImage *result_image,
-                          IceTSizeType *piece_offset);
-
-void
-icetRadixkCompose(const IceTInt *compose_group,
-                  IceTInt group_size,
-                  IceTInt image_dest,
-                  IceTSparseImage input_image,
-                  IceTSparseImage *result_image,
-                  IceTSizeType *piece_offset)
-{
-    (void)image_dest;  /* pieces stay spread; the caller collects */
-    radixkCompose(compose_group, group_size, input_image, NULL, NULL,
-                  result_image, piece_offset);
-}
-
-void
-icetRadixkComposeCut(const IceTInt *compose_group,
-                     IceTInt group_size,
-                     IceTInt image_dest,
-                     IceTSparseImage whole,
-                     IceTSparseImage *parts,
-                     IceTSizeType *offsets,
-                     IceTSparseImage *result_image,
-                     IceTSizeType *piece_offset)
-{
-    (void)image_dest;
-    radixkCompose(compose_group, group_size, whole, parts, offsets,
-                  result_image, piece_offset);
-}
-
+/* Radix-k over input_image, or (cut_parts != NULL) over the parts of its
+ * first round that the frame encoded straight into. */
 static void radixkCompose(const IceTInt *compose_group,
                           IceTInt group_size,
                           IceTSparseImage input_image,
@@ -240,6 +206,34 @@ static void radixkCompose(const IceTInt *compose_group,
     *piece_offset = interlaced
         ? icetGetInterlaceOffset(partition, plan.num_partitions, total)
         : offset;
+}
+
+void
+icetRadixkCompose(const IceTInt *compose_group,
+                  IceTInt group_size,
+                  IceTInt image_dest,
+                  IceTSparseImage input_image,
+                  IceTSparseImage *result_image,
+                  IceTSizeType *piece_offset)
+{
+    (void)image_dest;  /* pieces stay spread; the caller collects */
+    radixkCompose(compose_group, group_size, input_image, NULL, NULL,
+                  result_image, piece_offset);
+}
+
+void
+icetRadixkComposeCut(const IceTInt *compose_group,
+                     IceTInt group_size,
+                     IceTInt image_dest,
+                     IceTSparseImage whole,
+                     IceTSparseImage *parts,
+                     IceTSizeType *offsets,
+                     IceTSparseImage *result_image,
+                     IceTSizeType *piece_offset)
+{
+    (void)image_dest;
+    radixkCompose(compose_group, group_size, whole, parts, offsets,
+                  result_image, piece_offset);
 }
 
 /* ---- Self-check --------------------------------------------------------- */

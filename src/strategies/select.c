@@ -133,50 +133,6 @@ static void invokeSingleImage(IceTEnum strategy,
                               IceTSparseImage *parts,
                               IceTSizeType *offsets,
                               IceTSparseImage *result_image,
-                              IceTSizeType *piece_offset);
-
-void
-icetInvokeSingleImageStrategy(IceTEnum strategy,
-                              const IceTInt *compose_group,
-                              IceTInt group_size,
-                              IceTInt image_dest,
-                              IceTSparseImage input_image,
-                              IceTSparseImage *result_image,
-                              IceTSizeType *piece_offset)
-{
-    invokeSingleImage(strategy, compose_group, group_size, image_dest,
-                      input_image, NULL, NULL, result_image, piece_offset);
-}
-
-void
-icetInvokeSingleImageStrategyCut(IceTEnum strategy,
-                                 const IceTInt *compose_group,
-                                 IceTInt group_size,
-                                 IceTInt image_dest,
-                                 IceTSparseImage whole,
-                                 IceTSparseImage *parts,
-                                 IceTSizeType *offsets,
-                                 IceTSparseImage *result_image,
-                                 IceTSizeType *piece_offset)
-{
-    if (strategy != ICET_SINGLE_IMAGE_STRATEGY_RADIXK || group_size < 2
-        || parts == NULL || offsets == NULL) {
-        icetRaiseError(ICET_SANITY_CHECK_FAIL, "Only radix-k over two or"
-                       " more ranks takes an input already cut.");
-        return;
-    }
-    invokeSingleImage(strategy, compose_group, group_size, image_dest,
-                      whole, parts, offsets, result_image, piece_offset);
-}
-
-static void invokeSingleImage(IceTEnum strategy,
-                              const IceTInt *compose_group,
-                              IceTInt group_size,
-                              IceTInt image_dest,
-                              IceTSparseImage input_image,
-                              IceTSparseImage *parts,
-                              IceTSizeType *offsets,
-                              IceTSparseImage *result_image,
                               IceTSizeType *piece_offset)
 {
     int index = findStrategy(strategy);
@@ -232,6 +188,40 @@ static void invokeSingleImage(IceTEnum strategy,
                                                result_image, piece_offset);
     }
     icetStrategySetLayered(ICET_FALSE);
+}
+
+void
+icetInvokeSingleImageStrategy(IceTEnum strategy,
+                              const IceTInt *compose_group,
+                              IceTInt group_size,
+                              IceTInt image_dest,
+                              IceTSparseImage input_image,
+                              IceTSparseImage *result_image,
+                              IceTSizeType *piece_offset)
+{
+    invokeSingleImage(strategy, compose_group, group_size, image_dest,
+                      input_image, NULL, NULL, result_image, piece_offset);
+}
+
+void
+icetInvokeSingleImageStrategyCut(IceTEnum strategy,
+                                 const IceTInt *compose_group,
+                                 IceTInt group_size,
+                                 IceTInt image_dest,
+                                 IceTSparseImage whole,
+                                 IceTSparseImage *parts,
+                                 IceTSizeType *offsets,
+                                 IceTSparseImage *result_image,
+                                 IceTSizeType *piece_offset)
+{
+    if (strategy != ICET_SINGLE_IMAGE_STRATEGY_RADIXK || group_size < 2
+        || parts == NULL || offsets == NULL) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "Only radix-k over two or"
+                       " more ranks takes an input already cut.");
+        return;
+    }
+    invokeSingleImage(strategy, compose_group, group_size, image_dest,
+                      whole, parts, offsets, result_image, piece_offset);
 }
 
 /* ---- Multi-tile strategies --------------------------------------------- */
