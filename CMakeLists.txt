@@ -95,7 +95,8 @@ target_include_directories(IceTCore PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/include>
   $<INSTALL_INTERFACE:${ICET_INSTALL_INCLUDE_DIR}>)
-target_compile_options(IceTCore PRIVATE ${ICET_WARNING_FLAGS})
+target_compile_options(IceTCore PRIVATE ${ICET_WARNING_FLAGS}
+  ${ICET_FUZZ_COVERAGE_FLAGS})
 # The layered blend is one code path on every machine: no fused
 # multiply-add (doc/layered.md, "Bitwise identity").
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
@@ -137,6 +138,10 @@ if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
   include(IceTTestCommand)     # icet_test_mpiexec() for the directories below
   add_subdirectory(tests/conformance)
   add_subdirectory(tests/consumer)
+  # The receive path's fuzz target: libFuzzer comes with clang.
+  if(ICET_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
 
 # The main job (a picture from 4 ranks); needs MPI and libpng.  Not part of

@@ -18,3 +18,12 @@ set(ICET_SANITIZE_FLAGS
   -fno-omit-frame-pointer)
 add_compile_options(${ICET_SANITIZE_FLAGS})
 add_link_options(${ICET_SANITIZE_FLAGS})
+
+# With clang, the library's own code also carries libFuzzer's coverage
+# counters (fuzzer-no-link: no fuzzer runtime is linked), so that the
+# receive path's fuzz target (tests/fuzz) is guided by what it reaches in
+# the library; the sanitizer runtimes define the counters' hooks for every
+# other program.
+if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+  set(ICET_FUZZ_COVERAGE_FLAGS -fsanitize=fuzzer-no-link)
+endif()
