@@ -92,6 +92,24 @@ static void good_classic_frame(const char *after)
     }
 }
 
+/* What every refused frame must show: the error (own on the refusing
+ * rank, any error there if own is ICET_NO_ERROR; others elsewhere), the
+ * null image, and a correct frame next (after `after`). */
+static void check_refused(IceTImage image, IceTEnum own, IceTEnum others,
+                          const char *after)
+{
+    if (th_rank() == bad_rank() && own == ICET_NO_ERROR) {
+        TH_CHECK(icetGetError() != ICET_NO_ERROR, "%s: no error", after);
+    } else {
+        TH_CHECK_ICET_ERROR(expected_error(own, others));
+    }
+    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
+    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
+    icetDrawCallback(NULL);
+    frame_setup();
+    good_classic_frame(after);
+}
+
 static void classic_bad_viewport(void)
 {
     static const IceTInt negative[4] = { 5, 5, -3, 4 };
@@ -106,11 +124,8 @@ static void classic_bad_viewport(void)
     image = icetCompositeImage(color, NULL,
                                th_rank() == bad_rank() ? negative : NULL,
                                NULL, NULL, bg);
-    TH_CHECK_ICET_ERROR(expected_error(ICET_INVALID_VALUE,
-                                       ICET_INVALID_OPERATION));
-    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
-    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-    good_classic_frame("a refused viewport");
+    check_refused(image, ICET_INVALID_VALUE, ICET_INVALID_OPERATION,
+                  "a refused viewport");
     th_config_end();
 }
 
@@ -126,11 +141,8 @@ static void classic_bad_buffer(void)
     icetDiagnostics(ICET_DIAG_OFF);
     image = icetCompositeImage(th_rank() == bad_rank() ? NULL : color, NULL,
                                NULL, NULL, NULL, bg);
-    TH_CHECK_ICET_ERROR(expected_error(ICET_INVALID_VALUE,
-                                       ICET_INVALID_OPERATION));
-    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
-    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-    good_classic_frame("a missing buffer");
+    check_refused(image, ICET_INVALID_VALUE, ICET_INVALID_OPERATION,
+                  "a missing buffer");
     th_config_end();
 }
 
@@ -160,11 +172,8 @@ static void layered_bad_viewport(void)
     TH_DEPTH(FLOAT);
     icetDiagnostics(ICET_DIAG_OFF);
     image = layered_frame(1, th_rank() == bad_rank() ? negative : NULL);
-    TH_CHECK_ICET_ERROR(expected_error(ICET_INVALID_VALUE,
-                                       ICET_INVALID_OPERATION));
-    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
-    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-    good_classic_frame("a refused layered viewport");
+    check_refused(image, ICET_INVALID_VALUE, ICET_INVALID_OPERATION,
+                  "a refused layered viewport");
     th_config_end();
 }
 
@@ -181,17 +190,8 @@ static void layered_too_large(void)
     icetDiagnostics(ICET_DIAG_OFF);
     image = layered_frame(th_rank() == bad_rank()
                               ? (IceTInt)ICET_LAYER_COUNT_MAX : 1, NULL);
-    if (th_rank() == bad_rank()) {
-        TH_CHECK(icetGetError() != ICET_NO_ERROR,
-                 "%d layers of 4096x2100 accepted",
-                 (int)ICET_LAYER_COUNT_MAX);
-    } else {
-        TH_CHECK_ICET_ERROR(ICET_INVALID_OPERATION);
-    }
-    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
-    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-    frame_setup();
-    good_classic_frame("an image too large");
+    check_refused(image, ICET_NO_ERROR, ICET_INVALID_OPERATION,
+                  "an image too large");
     th_config_end();
 }
 
@@ -208,12 +208,7 @@ static void layered_other_format(IceTEnum color_format, IceTEnum depth_format,
     }
     icetDiagnostics(ICET_DIAG_OFF);
     image = layered_frame(1, NULL);
-    TH_CHECK_ICET_ERROR(expected_error(ICET_INVALID_OPERATION,
-                                       ICET_INVALID_VALUE));
-    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
-    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-    frame_setup();
-    good_classic_frame(what);
+    check_refused(image, ICET_INVALID_OPERATION, ICET_INVALID_VALUE, what);
     th_config_end();
 }
 
@@ -237,12 +232,8 @@ static void draw_without_callback(void)
     icetDrawCallback(th_rank() == bad_rank() ? NULL : draw_callback);
     icetDiagnostics(ICET_DIAG_OFF);
     image = icetDrawFrame(NULL, NULL, bg);
-    TH_CHECK_ICET_ERROR(expected_error(ICET_INVALID_OPERATION,
-                                       ICET_INVALID_OPERATION));
-    TH_CHECK(icetImageIsNull(image), "an image from a refused frame");
-    icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-    icetDrawCallback(NULL);
-    good_classic_frame("a missing callback");
+    check_refused(image, ICET_INVALID_OPERATION, ICET_INVALID_OPERATION,
+                  "a missing callback");
     th_config_end();
 }
 
