@@ -34,10 +34,12 @@
  *   ICETC_WRITE_FRAGMENT_COUNT(out, n)  writes the record's count and
  *                         advances out (default none).
  *   ICETC_PUT_RECORD(out, cp, dp, n)  writes a whole record at out, sets n
- *                         to its fragment count and advances out past it
- *                         (replaces the two hooks above and the copy loop;
- *                         it may write up to a pixel's worth of fragments,
- *                         the record's share of the bound, past its end).
+ *                         to its fragment count and advances out past it;
+ *                         the copy loop and ICETC_WRITE_FRAGMENT_COUNT are
+ *                         then not used (ICETC_COUNT_FRAGMENTS still marks
+ *                         the body layered).  It may write up to a pixel's
+ *                         worth of fragments, the record's share of the
+ *                         bound, past its end.
  * A record is, for each of its n fragments, colour bytes then depth bytes.
  * Classic records made of one array only (colour-only or depth-only) are
  * copied a whole active stretch per memcpy.
