@@ -311,13 +311,12 @@ static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
     return image;
 }
 
-/* A sparse image is sent as its first field-6 bytes, so field 6 must lie
- * between the header and the bound for its size.  The capacity (field 5)
- * becomes the received pixel count; the buffer is written only when the
- * image is valid. */
-/* The unpackage of both entry points: walk_runs ICET_FALSE trusts the runs
- * to the consumers (whose walks are bounded) and checks the header only,
- * used bytes against max_bytes too. */
+/* The unpackage of both entry points.  A sparse image is sent as its first
+ * field-6 bytes, so field 6 must lie between the header and the bound for
+ * its size, and within max_bytes (what arrived).  walk_runs ICET_FALSE
+ * leaves the runs to the consumers, whose walks are bounded.  The capacity
+ * (field 5) becomes the received pixel count; the buffer is written only
+ * when the image is valid. */
 static IceTSparseImage unpackage(IceTVoid *buffer, IceTBoolean walk_runs,
                                  IceTInt64 max_bytes)
 {

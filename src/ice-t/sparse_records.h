@@ -290,16 +290,14 @@ void icetSplitPartRanges(IceTSizeType num_pixels,
                          IceTBoolean interlace,
                          IceTSizeType *offsets,
                          IceTSizeType *sizes);
-/* The same into state buffer out_buffer_pname (icetSparseImageSplitAlloc),
- * part 0 over in_image if in_place.  Layered parts are packed one after the
- * other: the buffer is the input's size plus a few headers a part, not a
- * whole image a part. */
+/* The same into state buffer out_buffer_pname (icetSparseImageSplitAlloc).
+ * Layered parts are packed one after the other: the buffer is the input's
+ * size plus a few headers a part, not a whole image a part. */
 void icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
                                     IceTSizeType in_image_offset,
                                     IceTInt num_partitions,
                                     IceTInt eventual_num_partitions,
                                     IceTBoolean interlace,
-                                    IceTBoolean in_place,
                                     IceTEnum out_buffer_pname,
                                     IceTSparseImage *out_images,
                                     IceTSizeType *offsets);

@@ -295,9 +295,9 @@ void icetSplitPartRanges(IceTSizeType num_pixels,
 
 /* The split of icetSparseImageSplit, or with interlace (one part per
  * eventual part) the interlaced one of icetSparseImageSplitParts.
- * With pack != NULL the outputs (but an in-place part 0) are made here,
- * one after the other in pack's pack_bytes (which the caller sized as
- * icetSplitPackBytes says). */
+ * With pack != NULL the outputs are made here, one after the other in
+ * pack's pack_bytes (icetSparseImageSplitPartsAlloc sizes it); out_images
+ * need no images then, and none is the input. */
 static void icetSplitParts(const IceTSparseImage in_image,
                            IceTSizeType in_image_offset,
                            IceTInt num_partitions,
@@ -332,11 +332,7 @@ static void icetSplitParts(const IceTSparseImage in_image,
         }
         return;
     }
-    for (i = 0; i < num_partitions; i++) {
-        if (pack != NULL
-            && (i > 0 || icetSparseImageIsNull(out_images[0]))) {
-            continue;                           /* made below */
-        }
+    for (i = 0; pack == NULL && i < num_partitions; i++) {
         if (!icetInputUsable(out_images[i], who)) return;
         if (i > 0 && icetSparseImageEqual(out_images[i], in_image)) {
             icetRaiseError(ICET_INVALID_VALUE,
@@ -346,8 +342,7 @@ static void icetSplitParts(const IceTSparseImage in_image,
         }
     }
     icetSparseInputInit(&in, in_image);
-    in_place = icetSparseImageEqual(out_images[0], in_image);
-    if (pack != NULL && !in_place) out_images[0] = icetSparseImageNull();
+    in_place = pack == NULL && icetSparseImageEqual(out_images[0], in_image);
 
     /* The parts in the input's order, so one pass cuts them all (block 0
      * is part 0 either way). */
@@ -638,8 +633,7 @@ icetSparseImageSplitAlloc(const IceTSparseImage in_image,
 {
     icetSparseImageSplitPartsAlloc(in_image, in_image_offset, num_partitions,
                                    eventual_num_partitions, ICET_FALSE,
-                                   ICET_FALSE, out_buffer_pname, out_images,
-                                   offsets);
+                                   out_buffer_pname, out_images, offsets);
 }
 
 void
@@ -648,7 +642,6 @@ icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
                                IceTInt num_partitions,
                                IceTInt eventual_num_partitions,
                                IceTBoolean interlace,
-                               IceTBoolean in_place,
                                IceTEnum out_buffer_pname,
                                IceTSparseImage *out_images,
                                IceTSizeType *offsets)
@@ -684,7 +677,6 @@ icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
         slots = (IceTByte *)icetGetStateBuffer(out_buffer_pname,
                                                (IceTSizeType)pack);
         if (slots == NULL) return;
-        out_images[0] = in_place ? in_image : icetSparseImageNull();
         icetSplitParts(in_image, in_image_offset, num_partitions,
                        eventual_num_partitions, interlace, out_images,
                        offsets, slots, (IceTSizeType)pack, who);
@@ -706,7 +698,6 @@ icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
         out_images[i] = icetSparseLike(&in, slots + (size_t)i*slot,
                                        part_pixels, 1);
     }
-    if (in_place) out_images[0] = in_image;
     icetSplitParts(in_image, in_image_offset, num_partitions,
                    eventual_num_partitions, interlace, out_images, offsets,
                    NULL, 0, who);

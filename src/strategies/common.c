@@ -265,7 +265,7 @@ IceTBoolean icetStrategySplitParts(IceTSparseImage image,
     if (interlace) eventual_parts = num_parts;
     if (icetSparseImageIsLayered(image)) {
         icetSparseImageSplitPartsAlloc(image, offset, num_parts,
-                                       eventual_parts, interlace, ICET_FALSE,
+                                       eventual_parts, interlace,
                                        ICET_SI_PARTS_BUF, *parts, *offsets);
         return icetSparseImageIsNull((*parts)[0]) ? ICET_FALSE : ICET_TRUE;
     }
