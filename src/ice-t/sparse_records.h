@@ -237,6 +237,30 @@ static inline void icetSparseImageMakeEmpty(IceTSparseImage image)
     header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] = ICET_IMAGE_HEADER_BYTES;
 }
 
+/* count slots of slot_bytes each, rounded up to 8 (every slot's header
+ * aligned), in state buffer pname: the parts of a split, a round's
+ * receives.  *slot_out gets the rounded size.  NULL after raising
+ * ICET_OUT_OF_MEMORY (who names the caller) when they do not fit an
+ * IceTSizeType or slot_bytes is not positive, or when the buffer cannot be
+ * had (raised there). */
+static inline IceTByte *icetStateBufferSlots(IceTEnum pname,
+                                             IceTInt64 slot_bytes,
+                                             IceTInt count,
+                                             IceTSizeType *slot_out,
+                                             const char *who)
+{
+    const IceTInt64 slot = (slot_bytes + 7) & ~(IceTInt64)7;
+    if (count < 1 || slot <= 0 || slot > 0x7FFFFFFF/count) {
+        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: %d slots of %lld bytes do"
+                       " not fit a buffer.", who, (int)count,
+                       (long long)slot);
+        return NULL;
+    }
+    *slot_out = (IceTSizeType)slot;
+    return (IceTByte *)icetGetStateBuffer(pname,
+                                          (IceTSizeType)(slot*count));
+}
+
 /* ---- Receiving (sparse_image.c) ----------------------------------------- */
 
 /* icetSparseImageUnpackageFromReceive for a message of num_bytes bytes,

@@ -684,15 +684,9 @@ icetSparseImageSplitPartsAlloc(const IceTSparseImage in_image,
     }
     part_pixels = icetSparseImageSplitPartitionNumPixels(
         in.num_pixels, num_partitions, eventual_num_partitions);
-    slot = icetAllocBytes(&in, part_pixels, 2);
-    if (slot < 0 || slot > 0x7FFFFFFF/num_partitions) {
-        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: %d parts of a %d-byte image"
-                       " do not fit a buffer.", who, (int)num_partitions,
-                       (int)in.used_bytes);
-        return;
-    }
-    slots = (IceTByte *)icetGetStateBuffer(out_buffer_pname,
-                                           slot*num_partitions);
+    slots = icetStateBufferSlots(out_buffer_pname,
+                                 icetAllocBytes(&in, part_pixels, 2),
+                                 num_partitions, &slot, who);
     if (slots == NULL) return;
     for (i = 0; i < num_partitions; i++) {
         out_images[i] = icetSparseLike(&in, slots + (size_t)i*slot,

@@ -329,18 +329,10 @@ icetGetCompressedTileImageParts(IceTInt tile,
     for (t = 0; t < num_parts; t++) {
         if (sizes[t] > largest) largest = sizes[t];
     }
-    slot = layers >= 0
+    slots = icetStateBufferSlots(parts_pname, layers >= 0
         ? icetSparseLayeredImageBufferSize(largest, 1,
                                            (IceTLayerCount)layers)
-        : icetSparseImageBufferSize(largest, 1);
-    slot = (slot + 7) & ~7;
-    if (slot <= 0 || slot > 0x7FFFFFFF/num_parts) {
-        icetRaiseError(ICET_OUT_OF_MEMORY, "%s: %d parts of %d pixels do"
-                       " not fit a buffer.", who, (int)num_parts,
-                       (int)largest);
-        return icetSparseImageNull();
-    }
-    slots = icetGetStateBuffer(parts_pname, slot*num_parts);
+        : icetSparseImageBufferSize(largest, 1), num_parts, &slot, who);
     if (slots == NULL) return icetSparseImageNull();
     for (t = 0; t < num_parts; t++) {
         IceTByte *at = slots + (size_t)t*(size_t)slot;

@@ -274,15 +274,10 @@ IceTBoolean icetStrategySplitParts(IceTSparseImage image,
      * a prime group size). Slots are 8-byte aligned for the headers. */
     part_pixels = icetSparseImageSplitPartitionNumPixels(
         icetSparseImageGetNumPixels(image), num_parts, eventual_parts);
-    slot_bytes = icetSparseImageBufferSize(part_pixels, 1);
-    slot_bytes = (IceTSizeType)((slot_bytes + 7) & ~7);
-    if (slot_bytes <= 0 || slot_bytes > 0x7FFFFFFF/num_parts) {
-        icetRaiseError(ICET_OUT_OF_MEMORY,
-                       "%d image parts of %d pixels do not fit a buffer",
-                       (int)num_parts, (int)part_pixels);
-        return ICET_FALSE;
-    }
-    slots = icetGetStateBuffer(ICET_SI_PARTS_BUF, slot_bytes*num_parts);
+    slots = icetStateBufferSlots(ICET_SI_PARTS_BUF,
+                                 icetSparseImageBufferSize(part_pixels, 1),
+                                 num_parts, &slot_bytes,
+                                 "icetStrategySplitParts");
     if (slots == NULL) return ICET_FALSE;
     for (i = 0; i < num_parts; i++) {
         (*parts)[i] = icetSparseImageAssignBuffer(slots + i*slot_bytes,
@@ -357,17 +352,9 @@ static IceTBoolean roundPost(IceTRoundMessages *m,
 
     if (!m->layered) {
         m->recvs = m->sends + (k - 1);
-        m->bound = icetSparseImageBufferSize(
-            icetSparseImageGetNumPixels(own), 1);
-        m->bound = (IceTSizeType)((m->bound + 7) & ~7);
-        if (m->bound <= 0 || m->bound > 0x7FFFFFFF/(k > 1 ? k - 1 : 1)) {
-            icetRaiseError(ICET_OUT_OF_MEMORY,
-                           "%d receive buffers of %d bytes do not fit",
-                           (int)(k - 1), (int)m->bound);
-            return ICET_FALSE;
-        }
-        m->slots = icetGetStateBuffer(ICET_SI_RECEIVE_BUF_A,
-                                      m->bound*(k - 1));
+        m->slots = icetStateBufferSlots(ICET_SI_RECEIVE_BUF_A,
+            icetSparseImageBufferSize(icetSparseImageGetNumPixels(own), 1),
+            k - 1, &m->bound, "icetStrategyExchangeParts");
         if (m->slots == NULL) return ICET_FALSE;
         for (step = 1; step < k; step++) {
             m->recvs[step - 1] = icetCommIrecv(
