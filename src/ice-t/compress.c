@@ -128,6 +128,22 @@ static int icetLowestSetBit(unsigned x)    /* x != 0 */
     return n;
 }
 #endif
+/* Fragments 0 .. count-1 of the source pixel at cp, dp as record fragments
+ * (colour, then depth) from rec on. */
+ICET_ALWAYS_INLINE void icetLayeredCopyFragments(IceTByte *rec,
+                                                 const IceTByte *cp,
+                                                 const IceTByte *dp,
+                                                 IceTSizeType count,
+                                                 const IceTSizeType color_bytes)
+{
+    const IceTSizeType frag = color_bytes + 4;
+    IceTSizeType i;
+    for (i = 0; i < count; i++) {
+        memcpy(rec + i*frag, cp + i*color_bytes, (size_t)color_bytes);
+        memcpy(rec + i*frag + color_bytes, dp + 4*i, 4);
+    }
+}
+
 ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
                                                  const IceTByte *cp,
                                                  const IceTByte *dp,
@@ -144,10 +160,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
     IceTSizeType n, i;
     if (layers > ICET_LAYERED_FIXED_MAX) {
         n = icetLayeredCount(cp, dp, color_bytes, alpha_offset, is_float);
-        for (i = 0; i < n; i++) {
-            memcpy(rec + i*frag, cp + i*color_bytes, (size_t)color_bytes);
-            memcpy(rec + i*frag + color_bytes, dp + 4*i, 4);
-        }
+        icetLayeredCopyFragments(rec, cp, dp, n, color_bytes);
         icetStoreLayerCount(out, n);
         *num = n;
         return rec + n*frag;
@@ -160,10 +173,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
         empty |= zero << i;
     }
     n = (IceTSizeType)icetLowestSetBit(empty);
-    for (i = 0; i < layers; i++) {
-        memcpy(rec + i*frag, cp + i*color_bytes, (size_t)color_bytes);
-        memcpy(rec + i*frag + color_bytes, dp + 4*i, 4);
-    }
+    icetLayeredCopyFragments(rec, cp, dp, layers, color_bytes);
     prev = icetLoadF32(dp);
     bad = (unsigned)!(prev >= 0.0f && prev <= 1.0f);
     for (i = 1; i < layers; i++) {

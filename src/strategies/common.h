@@ -280,7 +280,8 @@ void icetRadixkCompose(const IceTInt *compose_group, IceTInt group_size,
                        IceTSparseImage *result_image,
                        IceTSizeType *piece_offset);
 /* Radix-k's first cut (icetSingleImageFirstCut) and radix-k over an input
- * already cut so (parts and offsets of icetChainInitCut). */
+ * already cut so (parts and offsets of icetChainInitCut; NULL parts: the
+ * input is whole, as icetRadixkCompose). */
 IceTBoolean icetRadixkFirstCut(IceTInt group_size,
                                IceTInt *num_parts,
                                IceTInt *eventual_parts,

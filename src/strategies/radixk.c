@@ -124,13 +124,15 @@ icetRadixkFirstCut(IceTInt group_size,
 
 /* Radix-k over input_image, or (cut_parts != NULL) over the parts of its
  * first round that the frame encoded straight into. */
-static void radixkCompose(const IceTInt *compose_group,
-                          IceTInt group_size,
-                          IceTSparseImage input_image,
-                          IceTSparseImage *cut_parts,
-                          IceTSizeType *cut_offsets,
-                          IceTSparseImage *result_image,
-                          IceTSizeType *piece_offset)
+void
+icetRadixkComposeCut(const IceTInt *compose_group,
+                     IceTInt group_size,
+                     IceTInt image_dest,
+                     IceTSparseImage input_image,
+                     IceTSparseImage *cut_parts,
+                     IceTSizeType *cut_offsets,
+                     IceTSparseImage *result_image,
+                     IceTSizeType *piece_offset)
 {
     IceTInt me = icetFindMyRankInGroup(compose_group, group_size);
     IceTSizeType total = icetSparseImageGetNumPixels(input_image);
@@ -141,6 +143,7 @@ static void radixkCompose(const IceTInt *compose_group,
     IceTCompositeChain chain;
     IceTSizeType offset = 0;
 
+    (void)image_dest;  /* pieces stay spread; the caller collects */
     radixkMakePlan(group_size, icetStrategyMagicK(), icetStrategyMaxSplit(),
                    &plan);
     ranks = icetGetStateBuffer(ICET_SI_GROUP_RANKS_BUF,
@@ -216,24 +219,8 @@ icetRadixkCompose(const IceTInt *compose_group,
                   IceTSparseImage *result_image,
                   IceTSizeType *piece_offset)
 {
-    (void)image_dest;  /* pieces stay spread; the caller collects */
-    radixkCompose(compose_group, group_size, input_image, NULL, NULL,
-                  result_image, piece_offset);
-}
-
-void
-icetRadixkComposeCut(const IceTInt *compose_group,
-                     IceTInt group_size,
-                     IceTInt image_dest,
-                     IceTSparseImage whole,
-                     IceTSparseImage *parts,
-                     IceTSizeType *offsets,
-                     IceTSparseImage *result_image,
-                     IceTSizeType *piece_offset)
-{
-    (void)image_dest;
-    radixkCompose(compose_group, group_size, whole, parts, offsets,
-                  result_image, piece_offset);
+    icetRadixkComposeCut(compose_group, group_size, image_dest, input_image,
+                         NULL, NULL, result_image, piece_offset);
 }
 
 /* ---- Self-check --------------------------------------------------------- */
