@@ -341,6 +341,7 @@ static void overflow_switch(void)
     IceTSparseImage sa, sb, on, off, big_a, big_b, cut;
     const unsigned char *bon, *boff, *bcut;
     size_t non, noff, ncut;
+    int checked;
     th_config("layered merge: overflow test off gives the same bytes");
     su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
              ICET_IMAGE_DEPTH_FLOAT);
@@ -366,39 +367,30 @@ static void overflow_switch(void)
     /* 200 + 100 fragments in one pixel: 255 are kept, the front-most. */
     big_a = many(200, 0.0f, ICET_STRATEGY_BUFFER_2, ca, da);
     big_b = many(100, 0.5f/1024.0f, ICET_STRATEGY_BUFFER_3, cb, db);
-    cut = icetCompressedCompressedCompositeAlloc(big_a, big_b,
-                                                 ICET_STRATEGY_BUFFER_4);
-    TH_CHECK_NO_ICET_ERROR();
-    TH_CHECK(icetLayeredOverflowed(), "overflow not noted");
-    bcut = su_sparse_bytes(cut, &ncut);
-    if (TH_CHECK(ncut == 28 + 12 + 1 + 255*8, "merged size %d",
-                 (int)ncut)) {
-        float last;
-        /* Run (0, 1, 255), the count 255, then a0 b0 a1 b1 ... a99 b99
-         * (200 fragments) and a100 .. a154: the front-most 255. */
-        TH_CHECK_INT(bcut[28 + 8], 255);
-        TH_CHECK_INT(bcut[28 + 12], 255);
-        memcpy(&last, bcut + 28 + 13 + 254*8 + 4, 4);
-        TH_CHECK(last == da[154], "last kept depth %g, expected %g",
-                 (double)last, (double)da[154]);
+    /* Checked, and then in a frame whose gathered counts said nothing
+     * could overflow (a peer sent more than it declared): the same cut,
+     * not a count that wrapped to 300 - 256 = 44 over 300 fragments. */
+    for (checked = 1; checked >= 0; checked--) {
+        icetLayeredSetOverflowCheck(checked ? ICET_TRUE : ICET_FALSE);
+        cut = icetCompressedCompressedCompositeAlloc(big_a, big_b,
+                                                     ICET_STRATEGY_BUFFER_4);
+        icetLayeredSetOverflowCheck(ICET_TRUE);
+        TH_CHECK_NO_ICET_ERROR();
+        if (checked) TH_CHECK(icetLayeredOverflowed(), "overflow not noted");
+        bcut = su_sparse_bytes(cut, &ncut);
+        if (TH_CHECK(ncut == 28 + 12 + 1 + 255*8, "%s merge: size %d",
+                     checked ? "checked" : "unchecked", (int)ncut)) {
+            float last;
+            /* Run (0, 1, 255), the count 255, then a0 b0 a1 b1 ... a99
+             * b99 (200 fragments) and a100 .. a154: the front-most 255. */
+            TH_CHECK_INT(bcut[28 + 8], 255);
+            TH_CHECK_INT(bcut[28 + 12], 255);
+            memcpy(&last, bcut + 28 + 13 + 254*8 + 4, 4);
+            TH_CHECK(last == da[154], "last kept depth %g, expected %g",
+                     (double)last, (double)da[154]);
+        }
+        icetLayeredResetOverflow();
     }
-    icetLayeredResetOverflow();
-
-    /* The same pixels in a frame whose gathered counts said nothing could
-     * overflow (a peer sent more than it declared): the same cut, not a
-     * count that wrapped to 300 - 256 = 44 over 300 fragments. */
-    icetLayeredSetOverflowCheck(ICET_FALSE);
-    cut = icetCompressedCompressedCompositeAlloc(big_a, big_b,
-                                                 ICET_STRATEGY_BUFFER_4);
-    icetLayeredSetOverflowCheck(ICET_TRUE);
-    TH_CHECK_NO_ICET_ERROR();
-    bcut = su_sparse_bytes(cut, &ncut);
-    if (TH_CHECK(ncut == 28 + 12 + 1 + 255*8, "unchecked merge: size %d",
-                 (int)ncut)) {
-        TH_CHECK_INT(bcut[28 + 8], 255);
-        TH_CHECK_INT(bcut[28 + 12], 255);
-    }
-    icetLayeredResetOverflow();
     su_end();
     th_config_end();
 }
