@@ -347,8 +347,6 @@ static void check_bounds(void)
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     icetBoundingVertices(5, ICET_FLOAT, 0, 1, pts);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
-    icetBoundingVertices(3, ICET_FLOAT, 0, -1, pts);
-    TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     icetBoundingVertices(3, ICET_FLOAT, -4, 1, pts);
     TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
     icetBoundingVertices(3, ICET_FLOAT, 0, 1, NULL);
@@ -356,7 +354,18 @@ static void check_bounds(void)
     TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 2);
     icetDiagnostics(ICET_DIAG_WARNINGS | ICET_DIAG_ALL_NODES);
 
+    /* A count below 1 clears the bounds whatever the other arguments are,
+     * as in IceT 2.2: (0, ICET_VOID, 0, 0, NULL) is the usual spelling. */
     icetBoundingVertices(3, ICET_DOUBLE, 0, 0, NULL);
+    TH_CHECK_NO_ICET_ERROR();
+    TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 0);
+    icetBoundingVertices(3, ICET_FLOAT, 16, 2, pts);
+    TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 2);
+    icetBoundingVertices(0, ICET_VOID, 0, 0, NULL);
+    TH_CHECK_NO_ICET_ERROR();
+    TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 0);
+    icetBoundingVertices(3, ICET_FLOAT, 16, 2, pts);
+    icetBoundingVertices(3, ICET_FLOAT, 0, -1, pts);
     TH_CHECK_NO_ICET_ERROR();
     TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 0);
     th_config_end();

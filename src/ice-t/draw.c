@@ -127,6 +127,15 @@ icetBoundingVertices(IceTInt size, IceTEnum type,
     IceTSizeType i;
     IceTInt c;
 
+    /* No vertices: the bounds are cleared, whatever the other arguments
+     * say (IceT 2.2 does the same; icetBoundingVertices(0, ICET_VOID, 0, 0,
+     * NULL) is the usual way to say "no bounds"). */
+    if (count < 1) {
+        icetStateSetDoublev(ICET_GEOMETRY_BOUNDS, 0, NULL);
+        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, 0);
+        return;
+    }
+
     switch (type) {
     case ICET_SHORT:  type_size = (IceTSizeType)sizeof(IceTShort);  break;
     case ICET_INT:    type_size = (IceTSizeType)sizeof(IceTInt);    break;
@@ -138,8 +147,7 @@ icetBoundingVertices(IceTInt size, IceTEnum type,
                        (unsigned)type);
         return;
     }
-    if (size < 1 || size > 4 || stride < 0 || count < 0
-        || (count > 0 && pointer == NULL)
+    if (size < 1 || size > 4 || stride < 0 || pointer == NULL
         || (IceTInt64)count*3 > 0x7FFFFFFF/(IceTInt64)sizeof(IceTDouble)) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "icetBoundingVertices: bad vertices (size %d, stride"
@@ -150,7 +158,7 @@ icetBoundingVertices(IceTInt size, IceTEnum type,
     if (stride == 0) stride = size*type_size;
 
     verts = icetStateAllocateDouble(ICET_GEOMETRY_BOUNDS, 3*count);
-    if (verts == NULL && count > 0) return;
+    if (verts == NULL) return;
     for (i = 0; i < count; i++) {
         const IceTByte *vertex = (const IceTByte *)pointer
                                  + (size_t)i*(size_t)stride;
