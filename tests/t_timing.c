@@ -1,13 +1,16 @@
-/* ranks: 1 2 */
+/* ranks: 1 2 4 */
 /* t_timing.c - icetWallTime, the phase timers adding to their *_TIME
  * variables, the frame timer, icetStateResetTiming, and the errors of
- * overlapping or mismatched timers. */
+ * overlapping or mismatched timers; a layered frame's merges counted in
+ * ICET_BLEND_TIME and in ICET_LAYER_MERGE_TIME. */
 
 #include "harness.h"
 
 #include <IceT.h>
 #include <IceTDevState.h>
 #include <IceTDevTiming.h>
+
+#include <mpi.h>
 
 /* Waits until the wall clock has advanced by at least `seconds`. */
 static void spin(double seconds)
@@ -83,6 +86,85 @@ static void phase_timers(void)
         TH_CHECK_NO_ICET_ERROR();
         th_config_end();
     }
+}
+
+/* The merge timer adds what it measures to ICET_LAYER_MERGE_TIME and to
+ * ICET_BLEND_TIME, and to nothing else. */
+static void layer_merge_timer(void)
+{
+    int j;
+    th_config("timing: the layer merge timer adds to merge and blend time");
+    icetStateResetTiming();
+    icetTimingLayerMergeBegin();
+    spin(0.001);
+    icetTimingLayerMergeEnd();
+    TH_CHECK_INT(get_int(ICET_SUBFUNC_TIME_ID), 0);
+    TH_CHECK(get_double(ICET_LAYER_MERGE_TIME) >= 0.001,
+             "merge time %g after 1 ms", get_double(ICET_LAYER_MERGE_TIME));
+    TH_CHECK(get_double(ICET_BLEND_TIME) == get_double(ICET_LAYER_MERGE_TIME),
+             "blend time %g, merge time %g", get_double(ICET_BLEND_TIME),
+             get_double(ICET_LAYER_MERGE_TIME));
+    icetTimingBlendBegin();
+    spin(0.001);
+    icetTimingBlendEnd();
+    TH_CHECK(get_double(ICET_BLEND_TIME)
+             >= get_double(ICET_LAYER_MERGE_TIME) + 0.001,
+             "a blend after the merge: blend %g, merge %g",
+             get_double(ICET_BLEND_TIME), get_double(ICET_LAYER_MERGE_TIME));
+    for (j = 0x00C1; j <= 0x00C9; j++) {
+        if (j == 0x00C6) continue;
+        TH_CHECK(get_double((IceTEnum)j) == 0.0,
+                 "merge timer changed 0x%X", j);
+    }
+    TH_CHECK_NO_ICET_ERROR();
+    th_config_end();
+}
+
+/* A real layered frame: programs written for the fork read ICET_BLEND_TIME
+ * as the layered compositing time, so it is not 0 where ranks merge, and
+ * it holds the merges (ICET_LAYER_MERGE_TIME) and the final blend. */
+static void layered_frame_times(void)
+{
+    enum { W = 192, H = 128, L = 2 };
+    static IceTFloat color[4*L*W*H], depth[L*W*H];
+    const IceTFloat bg[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+    int rank = th_rank(), size = th_size();
+    IceTImage image;
+    double blend, merge, any_merge = 0.0;
+    int p, l;
+
+    th_config("timing: a layered frame's blend time holds its merges");
+    for (p = 0; p < W*H; p++) {
+        for (l = 0; l < L; l++) {
+            IceTFloat a = 0.25f + 0.125f*(IceTFloat)((p + rank + l) % 4);
+            color[4*(L*p + l) + 0] = 0.5f*a;
+            color[4*(L*p + l) + 1] = 0.25f*a;
+            color[4*(L*p + l) + 2] = 0.125f*a;
+            color[4*(L*p + l) + 3] = a;
+            /* Fragments of all ranks interleave in depth. */
+            depth[L*p + l] = ((IceTFloat)(l*size + rank) + 0.5f)
+                             / (IceTFloat)(L*size);
+        }
+    }
+    icetResetTiles();
+    icetAddTile(0, 0, W, H, 0);
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    icetStrategy(ICET_STRATEGY_SEQUENTIAL);
+    icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_RADIXK);
+    image = icetCompositeLayeredImage(color, depth, L, NULL, NULL, NULL, bg);
+    TH_CHECK_NO_ICET_ERROR();
+    TH_CHECK(rank != 0 || !icetImageIsNull(image), "no image on rank 0");
+    blend = get_double(ICET_BLEND_TIME);
+    merge = get_double(ICET_LAYER_MERGE_TIME);
+    TH_CHECK(blend >= merge && merge >= 0.0, "blend %g < merge %g", blend,
+             merge);
+    TH_CHECK(rank != 0 || blend > 0.0, "display rank: blend time %g", blend);
+    MPI_Allreduce(&merge, &any_merge, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    TH_CHECK(size == 1 || any_merge > 0.0, "%d ranks merged in no time",
+             size);
+    th_config_end();
 }
 
 static void frame_timer(void)
@@ -170,6 +252,8 @@ int t_timing(void)
     th_config_end();
 
     phase_timers();
+    layer_merge_timer();
+    layered_frame_times();
     frame_timer();
     icetDiagnostics(ICET_DIAG_OFF);
     misuse();

@@ -77,26 +77,28 @@ timer_begin(IceTEnum start_pname, IceTEnum id_pname,
     icetStateSetDoublev(start_pname, 1, &now);
 }
 
-static void
+/* Returns the time added to `timer` (0 on a bookkeeping error). */
+static IceTDouble
 timer_end(IceTEnum start_pname, IceTEnum id_pname,
           IceTEnum timer, const char *caller)
 {
     IceTInt running = 0;
     IceTDouble start = 0.0, total = 0.0, elapsed;
-    if (icetStateCurrentOrError(caller) == NULL) return;
+    if (icetStateCurrentOrError(caller) == NULL) return 0.0;
     if (!icetStatePeekInteger(id_pname, &running)
         || running != (IceTInt)timer
         || !icetStatePeekDouble(start_pname, &start)) {
         icetRaiseError(ICET_SANITY_CHECK_FAIL,
                        "%s: timer 0x%X ended but timer 0x%X was running",
                        caller, (unsigned)timer, (unsigned)running);
-        return;
+        return 0.0;
     }
     elapsed = icetWallTime() - start;
     if (elapsed < 0.0) elapsed = 0.0;
     icetStatePeekDouble(timer, &total);
     icetStateSetDouble(timer, total + elapsed);
     icetStateSetInteger(id_pname, 0);
+    return elapsed;
 }
 
 #define SUBTIMER(name, timer)                                               \
@@ -118,7 +120,26 @@ SUBTIMER(Compress, ICET_COMPRESS_TIME)
 SUBTIMER(Interlace, ICET_INTERLACE_TIME)
 SUBTIMER(Blend, ICET_BLEND_TIME)
 SUBTIMER(Collect, ICET_COLLECT_TIME)
-SUBTIMER(LayerMerge, ICET_LAYER_MERGE_TIME)
+
+/* Merging fragment lists is a layered frame's compositing: programs written
+ * for the fork read ICET_BLEND_TIME as that time, so the merge counts there
+ * too and ICET_LAYER_MERGE_TIME is its share. */
+void icetTimingLayerMergeBegin(void)
+{
+    timer_begin(ICET_SUBFUNC_START_TIME, ICET_SUBFUNC_TIME_ID,
+                ICET_LAYER_MERGE_TIME, "icetTimingLayerMergeBegin");
+}
+void icetTimingLayerMergeEnd(void)
+{
+    IceTDouble elapsed = timer_end(ICET_SUBFUNC_START_TIME,
+                                   ICET_SUBFUNC_TIME_ID,
+                                   ICET_LAYER_MERGE_TIME,
+                                   "icetTimingLayerMergeEnd");
+    IceTDouble blend = 0.0;
+    if (elapsed > 0.0 && icetStatePeekDouble(ICET_BLEND_TIME, &blend)) {
+        icetStateSetDouble(ICET_BLEND_TIME, blend + elapsed);
+    }
+}
 
 void
 icetTimingDrawFrameBegin(void)

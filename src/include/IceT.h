@@ -299,8 +299,9 @@ typedef IceTInt (*IceTLayeredDrawCallbackType)(
 #define ICET_COLLECT_TIME                             ((IceTEnum)0x00C8)
 #define ICET_TOTAL_DRAW_TIME                          ((IceTEnum)0x00C9)
 #define ICET_BYTES_SENT                               ((IceTEnum)0x00CA)
-/* Layered extension: seconds spent merging fragment lists (blending them
- * at the end counts as ICET_BLEND_TIME). */
+/* Layered extension: seconds spent merging fragment lists.  They count in
+ * ICET_BLEND_TIME as well (a layered frame's ICET_BLEND_TIME is its merges
+ * plus its final blend), so this is the merges' share of it. */
 #define ICET_LAYER_MERGE_TIME                         ((IceTEnum)0x00CB)
 #define ICET_DRAW_START_TIME                          ((IceTEnum)0x00D0)
 #define ICET_DRAW_TIME_ID                             ((IceTEnum)0x00D1)
