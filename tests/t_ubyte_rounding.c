@@ -20,7 +20,7 @@
  * distinct depths.  The blend is float, rounded once, so the bound
  * asserted is 0.5 + (4n + 2)*2^-24*255 for n fragments (at most four float
  * roundings of values <= 1 a fragment, none amplified since 1 - a <= 1,
- * plus the widening and the final scale): 0.5008 at n = 16.
+ * plus the widening and the final scale): 0.5010 at n = 16.
  *
  * Classic frames (icetCompositeImage, BLEND, ordered, SEQUENTIAL with
  * every single-image strategy): one pixel a rank, an eighth of them
