@@ -134,8 +134,10 @@ set_target_properties(${ICET_LIBRARY_TARGETS} PROPERTIES
 # ---- Tests ----------------------------------------------------------------
 include(CTest)
 if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
+  # The tests' mpiexec flags (ICET_TEST_MPIEXEC_PREFLAGS, kept apart from
+  # the user's MPIEXEC_PREFLAGS) and icet_test_mpiexec() for every test.
+  include(IceTTestCommand)
   add_subdirectory(tests)
-  include(IceTTestCommand)     # icet_test_mpiexec() for the directories below
   add_subdirectory(tests/conformance)
   add_subdirectory(tests/consumer)
   # The receive path's fuzz target: libFuzzer comes with clang.
@@ -157,5 +159,6 @@ if(ICET_USE_MPI AND ICET_BUILD_MAINJOB)
   add_subdirectory(tests/bench)
 endif()
 
-# Last, so that IceTConfig.cmake records the final MPIEXEC_PREFLAGS.
+# Last, after every subdirectory.  IceTConfig.cmake records the user's
+# MPIEXEC_PREFLAGS, never the tests' ICET_TEST_MPIEXEC_PREFLAGS.
 include(IceTInstall)

@@ -52,52 +52,15 @@ if(TARGET icetScene)
   target_link_libraries(icetTests PRIVATE icetScene)
 endif()
 
-# mpiexec flags.  Open MPI refuses root and more ranks than cores without
-# the first two; the last two keep oversubscribed ranks from spinning and
-# avoid a CMA failure inside containers.  Appended once, only if missing.
-if(MPIEXEC_EXECUTABLE AND NOT DEFINED TH_MPIEXEC_IS_OPENMPI)
-  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version
-    OUTPUT_VARIABLE th_mpiexec_version ERROR_VARIABLE th_mpiexec_version
-    RESULT_VARIABLE th_rc TIMEOUT 30)
-  if(th_mpiexec_version MATCHES "Open MPI|OpenRTE|open-mpi")
-    set(TH_MPIEXEC_IS_OPENMPI 1 CACHE INTERNAL "")
-  else()
-    set(TH_MPIEXEC_IS_OPENMPI 0 CACHE INTERNAL "")
-  endif()
-endif()
-if(TH_MPIEXEC_IS_OPENMPI)
-  set(th_pre "${MPIEXEC_PREFLAGS}")
-  set(th_changed 0)
-  foreach(pair
-      "--allow-run-as-root|--allow-run-as-root"
-      "--oversubscribe|--oversubscribe"
-      "mpi_yield_when_idle|--mca mpi_yield_when_idle 1"
-      "btl_vader_single_copy_mechanism|--mca btl_vader_single_copy_mechanism none")
-    string(REPLACE "|" ";" pair "${pair}")
-    list(GET pair 0 key)
-    list(GET pair 1 flags)
-    string(FIND "${th_pre}" "${key}" pos)
-    if(pos EQUAL -1)
-      string(STRIP "${th_pre} ${flags}" th_pre)
-      set(th_changed 1)
-    endif()
-  endforeach()
-  if(th_changed)
-    set(MPIEXEC_PREFLAGS "${th_pre}" CACHE STRING
-      "These flags will be directly before the executable that is being run by mpiexec." FORCE)
-  endif()
-endif()
-
-# Cache strings may hold spaces or semicolons; split into arguments.
-string(REPLACE ";" " " th_pre "${MPIEXEC_PREFLAGS}")
-separate_arguments(TH_PREFLAGS UNIX_COMMAND "${th_pre}")
-string(REPLACE ";" " " th_post "${MPIEXEC_POSTFLAGS}")
-separate_arguments(TH_POSTFLAGS UNIX_COMMAND "${th_post}")
+# mpiexec flags: the user's MPIEXEC_PREFLAGS, then the tests' own
+# ICET_TEST_MPIEXEC_PREFLAGS (Open MPI's root/oversubscribe flags with Open
+# MPI), both from cmake/IceTTestCommand.cmake, which the top level includes
+# before this directory.  Cache strings may hold spaces or semicolons.
+set(TH_PREFLAGS ${ICET_TEST_MPIEXEC_PRE_ARGS})
+set(TH_POSTFLAGS ${ICET_TEST_MPIEXEC_POSTFLAGS})
+set(MPIEXEC_NUMPROC_FLAG ${ICET_TEST_NUMPROC_FLAG})
 string(REPLACE ";" " " th_flags "${ICET_TEST_FLAGS}")
 separate_arguments(TH_TEST_FLAGS UNIX_COMMAND "${th_flags}")
-if(NOT MPIEXEC_NUMPROC_FLAG)
-  set(MPIEXEC_NUMPROC_FLAG -n)
-endif()
 
 foreach(name IN LISTS TH_TEST_NAMES)
   # The rank counts come from the first line: /* ranks: 1 2 4 */

@@ -73,6 +73,15 @@ if(SHARED AND OBJDUMP)
   endforeach()
 endif()
 
+# ICET_MPI_PREFLAGS is the user's MPIEXEC_PREFLAGS, nothing the tests add.
+string(REPLACE "|" ";" USER_PREFLAGS "${USER_PREFLAGS}")
+foreach(file ${prefix}/lib/IceTConfig.cmake ${ICET_BUILD_DIR}/IceTConfig.cmake)
+  file(STRINGS ${file} line REGEX "^set\\(ICET_MPI_PREFLAGS ")
+  if(NOT line STREQUAL "set(ICET_MPI_PREFLAGS \"${USER_PREFLAGS}\")")
+    message(FATAL_ERROR "${file}: ${line}, expected MPIEXEC_PREFLAGS \"${USER_PREFLAGS}\"")
+  endif()
+endforeach()
+
 # IceTConfigVersion.cmake: compatible with any requested version <= ours.
 foreach(case "2.0|TRUE|FALSE" "2.2.0|TRUE|TRUE" "1.0|TRUE|FALSE" "2.3|FALSE|FALSE"
              "3.0|FALSE|FALSE")
