@@ -306,6 +306,28 @@ static void mpi_wait(IceTCommunicator self, IceTCommRequest *request)
     free_request(request);
 }
 
+/* The core's received count (IceTDevCommunication.h): waits like mpi_wait
+ * and reads the bytes that arrived from the status. */
+static IceTSizeType mpi_received(IceTCommunicator self,
+                                 IceTCommRequest *request)
+{
+    MPI_Status status;
+    int count = 0, ok;
+    (void)self;
+    if (request == NULL || *request == ICET_COMM_REQUEST_NULL) return -1;
+    if (!valid_request(*request)) return -1;
+    ok = check_mpi(MPI_Wait((*request)->internals, &status), "MPI_Wait")
+        && check_mpi(MPI_Get_count(&status, MPI_BYTE, &count),
+                     "MPI_Get_count");
+    free_request(request);
+    if (!ok) return -1;
+    if (count == MPI_UNDEFINED || count < 0) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "MPI_Get_count undefined");
+        return -1;
+    }
+    return count;
+}
+
 static int mpi_waitany(IceTCommunicator self, int count,
                        IceTCommRequest *array_of_requests)
 {
@@ -412,6 +434,7 @@ static IceTCommunicator wrap_mpi_comm(MPI_Comm mpi_comm)
     comm->Comm_rank = mpi_comm_rank;
     comm->data = data;
     icetCommRegisterProbe(comm, mpi_probe);
+    icetCommRegisterReceived(comm, mpi_received);
     return comm;
 }
 

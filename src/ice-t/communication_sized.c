@@ -18,6 +18,7 @@
 typedef struct {
     IceTCommunicator comm;
     IceTCommProbeFunction probe;
+    IceTCommReceivedFunction received;
 } ProbeEntry;
 
 static ProbeEntry *probe_table = NULL;
@@ -33,15 +34,11 @@ static int find_probe_entry(IceTCommunicator comm)
     return -1;
 }
 
-void icetCommRegisterProbe(IceTCommunicator comm, IceTCommProbeFunction probe)
+/* comm's entry, made (with nothing registered) if it has none; -1 if no
+ * memory. */
+static int probe_entry(IceTCommunicator comm)
 {
-    int index;
-    if (comm == ICET_COMM_NULL) return;
-    if (probe == NULL) {
-        icetCommUnregisterProbe(comm);
-        return;
-    }
-    index = find_probe_entry(comm);
+    int index = find_probe_entry(comm);
     if (index < 0) {
         if (probe_count == probe_capacity) {
             int capacity = probe_capacity > 0 ? 2 * probe_capacity : 8;
@@ -51,15 +48,38 @@ void icetCommRegisterProbe(IceTCommunicator comm, IceTCommProbeFunction probe)
                 /* Often no context exists yet, so icetRaiseError could not
                  * report it. */
                 fprintf(stderr, "IceT: no memory to register a probe\n");
-                return;
+                return -1;
             }
             probe_table = grown;
             probe_capacity = capacity;
         }
         index = probe_count++;
         probe_table[index].comm = comm;
+        probe_table[index].probe = NULL;
+        probe_table[index].received = NULL;
     }
-    probe_table[index].probe = probe;
+    return index;
+}
+
+void icetCommRegisterProbe(IceTCommunicator comm, IceTCommProbeFunction probe)
+{
+    int index;
+    if (comm == ICET_COMM_NULL) return;
+    if (probe == NULL) {
+        icetCommUnregisterProbe(comm);
+        return;
+    }
+    index = probe_entry(comm);
+    if (index >= 0) probe_table[index].probe = probe;
+}
+
+void icetCommRegisterReceived(IceTCommunicator comm,
+                              IceTCommReceivedFunction received)
+{
+    int index;
+    if (comm == ICET_COMM_NULL) return;
+    index = received != NULL ? probe_entry(comm) : find_probe_entry(comm);
+    if (index >= 0) probe_table[index].received = received;
 }
 
 void icetCommUnregisterProbe(IceTCommunicator comm)
@@ -79,6 +99,13 @@ IceTCommProbeFunction icetCommFindProbe(IceTCommunicator comm)
     int index = find_probe_entry(comm);
     return index < 0 ? NULL : probe_table[index].probe;
 }
+
+IceTCommReceivedFunction icetCommFindReceived(IceTCommunicator comm)
+{
+    int index = find_probe_entry(comm);
+    return index < 0 ? NULL : probe_table[index].received;
+}
+
 
 static IceTSizeType chunk_length(IceTSizeType total, IceTSizeType offset)
 {
@@ -347,4 +374,24 @@ void *icetCommSendrecvSized(const void *sendbuf, IceTSizeType send_bytes,
                         recv_bytes, __func__);
     icetCommWaitall(num_requests, requests);
     return result;
+}
+
+IceTSizeType icetCommWaitReceived(IceTCommRequest *request,
+                                  IceTSizeType posted_bytes)
+{
+    IceTCommunicator comm;
+    IceTCommReceivedFunction received;
+    if (request == NULL || *request == ICET_COMM_REQUEST_NULL) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: no request to wait for",
+                       __func__);
+        return -1;
+    }
+    comm = sized_comm(__func__);
+    if (comm == ICET_COMM_NULL) return -1;
+    received = icetCommFindReceived(comm);
+    if (received == NULL) {
+        icetCommWait(request);
+        return posted_bytes;
+    }
+    return received(comm, request);
 }

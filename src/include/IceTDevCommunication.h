@@ -150,6 +150,24 @@ ICET_EXPORT void icetCommUnregisterProbe(IceTCommunicator comm);
 /* NULL if comm has none. */
 ICET_EXPORT IceTCommProbeFunction icetCommFindProbe(IceTCommunicator comm);
 
+/* Waits for a receive request (from Irecv) and returns how many bytes
+ * arrived, or -1 on failure (after raising an error).  A communicator that
+ * can tell (the MPI layer does, from the status) registers one beside its
+ * probe, in the same table; unregistering the probe removes both. */
+typedef IceTSizeType (*IceTCommReceivedFunction)(IceTCommunicator self,
+                                                 IceTCommRequest *request);
+ICET_EXPORT void icetCommRegisterReceived(IceTCommunicator comm,
+                                          IceTCommReceivedFunction received);
+/* NULL if comm has none. */
+ICET_EXPORT IceTCommReceivedFunction
+icetCommFindReceived(IceTCommunicator comm);
+/* Waits for a receive that icetCommIrecv posted for posted_bytes bytes and
+ * returns the bytes that arrived: as the current communicator reports
+ * them, or posted_bytes where it cannot tell (then a short message leaves
+ * the rest of the buffer as it was).  -1 on failure. */
+ICET_EXPORT IceTSizeType icetCommWaitReceived(IceTCommRequest *request,
+                                              IceTSizeType posted_bytes);
+
 /* Sends num_bytes bytes that the receiver takes with icetCommRecvSized. */
 ICET_EXPORT void icetCommSendSized(const void *buf,
                                    IceTSizeType num_bytes,

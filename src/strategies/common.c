@@ -388,14 +388,16 @@ static IceTSparseImage roundReceive(IceTRoundMessages *m,
                                     int tag)
 {
     IceTByte *buffer;
+    IceTSizeType num_bytes;
     if (m->layered) {
         return icetStrategyRecvImage((step % 2) ? ICET_SI_RECEIVE_BUF_A
                                                 : ICET_SI_RECEIVE_BUF_B,
                                      like, rank, tag);
     }
     buffer = m->slots + (size_t)(step - 1)*(size_t)m->bound;
-    icetCommWait(&m->recvs[step - 1]);
-    return unpackReceived(ICET_SI_RECEIVE_BUF_B, buffer, m->bound, like,
+    num_bytes = icetCommWaitReceived(&m->recvs[step - 1], m->bound);
+    return unpackReceived(ICET_SI_RECEIVE_BUF_B,
+                          num_bytes >= 0 ? buffer : NULL, num_bytes, like,
                           rank);
 }
 
@@ -632,6 +634,7 @@ void icetSingleImageCollect(const IceTInt *compose_group,
     IceTSizeType num_pixels = icetSparseImageGetNumPixels(piece);
     const IceTBoolean layered = icetSparseImageIsLayered(piece);
     IceTSizeType total, covered = 0, max_bytes;
+    IceTBoolean failed = ICET_FALSE;
     IceTInt member;
 
     if (me < 0 || image_dest < 0 || image_dest >= group_size) {
@@ -663,9 +666,13 @@ void icetSingleImageCollect(const IceTInt *compose_group,
     }
 
     total = icetImageGetNumPixels(result_image);
-    if (num_pixels > 0
-        && collectPiece(piece, piece_offset, num_pixels, me, result_image)) {
-        covered += num_pixels;
+    if (num_pixels > 0) {
+        if (collectPiece(piece, piece_offset, num_pixels, me,
+                         result_image)) {
+            covered += num_pixels;
+        } else {
+            failed = ICET_TRUE;
+        }
     }
     /* Bounded by the whole image in the pieces' format, so a bad header
      * cannot make us allocate more than the image needs. */
@@ -691,17 +698,26 @@ void icetSingleImageCollect(const IceTInt *compose_group,
                 ICET_COLLECT_TAG + 1, max_bytes, &num_bytes);
         }
         icetTimingCollectEnd();
-        if (buffer == NULL) continue;
-        image = icetSparseImageUnpackageReceived(buffer, num_bytes);
-        if (icetSparseImageIsNull(image)) continue;
-        if (collectPiece(image, header[0], header[1], member,
-                         result_image)) {
+        if (header[1] <= 0) continue;
+        image = buffer != NULL
+              ? icetSparseImageUnpackageReceived(buffer, num_bytes)
+              : icetSparseImageNull();
+        if (!icetSparseImageIsNull(image)
+            && collectPiece(image, header[0], header[1], member,
+                            result_image)) {
             covered += header[1];
+        } else {
+            failed = ICET_TRUE;   /* raised by the receive or the checks */
         }
     }
-    if (covered != total) {
+    if (covered != total && !failed) {
         icetRaiseError(ICET_SANITY_CHECK_FAIL,
                        "Collected pieces cover %d of %d pixels",
                        (int)covered, (int)total);
+    }
+    if (covered != total || failed) {
+        /* No pixel is left as an earlier frame wrote it: the image after
+         * an error is background. */
+        icetClearImage(result_image);
     }
 }

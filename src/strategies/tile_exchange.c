@@ -180,12 +180,17 @@ static IceTVoid *recv_classic(IceTEnum pname, IceTSizeType width,
 {
     IceTSizeType max_bytes = icetSparseImageBufferSize(width, height);
     IceTVoid *buffer = icetGetStateBuffer(pname, max_bytes);
+    IceTCommRequest request;
+    IceTSizeType num_bytes;
     if (buffer == NULL) return NULL;
     /* A short or failed receive must not leave an old image behind. */
     memset(buffer, 0, (size_t)ICET_IMAGE_HEADER_BYTES);
-    icetCommRecv(buffer, max_bytes, ICET_BYTE, src, tag);
+    request = icetCommIrecv(buffer, max_bytes, ICET_BYTE, src, tag);
+    if (request == ICET_COMM_REQUEST_NULL) return NULL;
+    num_bytes = icetCommWaitReceived(&request, max_bytes);
+    if (num_bytes < ICET_IMAGE_HEADER_BYTES) return NULL;
     return header_fits(buffer, width, height, ICET_SPARSE_IMAGE_MAGIC_NUM,
-                       max_bytes) ? buffer : NULL;
+                       num_bytes) ? buffer : NULL;
 }
 
 /* The bytes of a layered image, sized by probing; NULL if none. */
