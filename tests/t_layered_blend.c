@@ -369,14 +369,19 @@ static void overflow_switch(void)
     big_b = many(100, 0.5f/1024.0f, ICET_STRATEGY_BUFFER_3, cb, db);
     /* Checked, and then in a frame whose gathered counts said nothing
      * could overflow (a peer sent more than it declared): the same cut,
-     * not a count that wrapped to 300 - 256 = 44 over 300 fragments. */
+     * not a count that wrapped to 300 - 256 = 44 over 300 fragments, and
+     * there the lie is an error. */
     for (checked = 1; checked >= 0; checked--) {
         icetLayeredSetOverflowCheck(checked ? ICET_TRUE : ICET_FALSE);
         cut = icetCompressedCompressedCompositeAlloc(big_a, big_b,
                                                      ICET_STRATEGY_BUFFER_4);
         icetLayeredSetOverflowCheck(ICET_TRUE);
-        TH_CHECK_NO_ICET_ERROR();
-        if (checked) TH_CHECK(icetLayeredOverflowed(), "overflow not noted");
+        if (checked) {
+            TH_CHECK_NO_ICET_ERROR();
+        } else {
+            TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
+        }
+        TH_CHECK(icetLayeredOverflowed(), "cut not noted");
         bcut = su_sparse_bytes(cut, &ncut);
         if (TH_CHECK(ncut == 28 + 12 + 1 + 255*8, "%s merge: size %d",
                      checked ? "checked" : "unchecked", (int)ncut)) {

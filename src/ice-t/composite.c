@@ -220,20 +220,20 @@ void icetLayeredSetOverflowCheck(IceTBoolean check)
 }
 
 /* Merges the next k records of f and b (both active) into w.  color_bytes
- * and check are constants at every call, so each instantiation has its
- * own loop.  check == 0: the allgathered layer counts say no merged count
- * can exceed IceTLayerCount, so an overflow is not noted for the frame's
- * report; the cut itself stays, a predictable branch, because a peer may
- * send more fragments than it declared, and a count that wrapped would
- * no longer describe its record (the decoder would read past it).
+ * is a constant at every call, so each instantiation has its own loop.  A
+ * merged list longer than IceTLayerCount holds keeps its front-most
+ * fragments and the cut is noted.  The test stays even where the
+ * allgathered layer counts rule it out (a predictable branch): a peer may
+ * send more fragments than it declared, and a count that wrapped would no
+ * longer describe its record (the decoder would read past it); the caller
+ * reports such a cut as the lie it is.
  * Cursors live in locals: the copies write bytes, which the compiler must
  * assume could alias the structs. */
 ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
                                                 IceTSparseCursor *b,
                                                 IceTSparseWriter *w,
                                                 IceTSizeType k,
-                                                const IceTSizeType color_bytes,
-                                                const int check)
+                                                const IceTSizeType color_bytes)
 {
     const IceTSizeType frag = color_bytes + 4;
     const IceTByte *pf = f->pos, *pb = b->pos;
@@ -305,7 +305,7 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
             /* Keeps the front-most fragments that fit. */
             IceTSizeType written;
             total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
-            if (check) overflow = ICET_TRUE;
+            overflow = ICET_TRUE;
             for (written = 0; written < total; written++) {
                 if (pb < eb && (pf >= ef
                                 || icetFragmentBefore(pb, pf, color_bytes))) {
@@ -355,26 +355,13 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte
 #define ICETCC_SPLIT_NAME(x) x##Layered
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeFragmentStretch((f), (b), (w), (k), 4, 1)
+    icetMergeFragmentStretch((f), (b), (w), (k), 4)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredFloat
 #define ICETCC_SPLIT_NAME(x) x##Layered
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeFragmentStretch((f), (b), (w), (k), 16, 1)
-#include "cc_composite_body.h"
-
-/* Without the overflow test, when the frame's layer counts rule it out. */
-#define ICETCC_FUNCTION      icetCompositeSparseLayeredUByteFits
-#define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeFragmentStretch((f), (b), (w), (k), 4, 0)
-#include "cc_composite_body.h"
-
-#define ICETCC_FUNCTION      icetCompositeSparseLayeredFloatFits
-#define ICETCC_SPLIT_NAME(x) x##Layered
-#define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeFragmentStretch((f), (b), (w), (k), 16, 0)
+    icetMergeFragmentStretch((f), (b), (w), (k), 16)
 #include "cc_composite_body.h"
 
 #undef ICET_Z_INTO
@@ -730,6 +717,7 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
     IceTSizeType width, height, n;
     IceTSparseCursor front, back;
     IceTByte *out, *end;
+    IceTBoolean cut_before;
 
     if (!icetSparseLayeredImageUsable(dest_buffer, who)
         || !icetLayeredMergeInputs(front_buffer, back_buffer, who, &front,
@@ -744,16 +732,19 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
     }
     out = icetSparseImageRuns(dest_buffer);
     icetTimingLayerMergeBegin();
-    if (icet_layer_check) {
-        end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
-            ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
-            : icetCompositeSparseLayeredFloat(&front, &back, n, out);
-    } else {
-        end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
-            ? icetCompositeSparseLayeredUByteFits(&front, &back, n, out)
-            : icetCompositeSparseLayeredFloatFits(&front, &back, n, out);
-    }
+    cut_before = icet_layer_overflow;
+    end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+        ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
+        : icetCompositeSparseLayeredFloat(&front, &back, n, out);
     icetTimingLayerMergeEnd();
+    if (!icet_layer_check && icet_layer_overflow && !cut_before) {
+        /* The frame's layer counts ruled this out: a peer sent more
+         * fragments than it declared.  The cut list is valid. */
+        icetRaiseError(ICET_INVALID_VALUE, "%s: a pixel has more fragments"
+                       " than the layer counts declared for this frame"
+                       " allow; it keeps its front-most %d.", who,
+                       (int)ICET_LAYER_COUNT_MAX);
+    }
     if (end == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",
                        who);
