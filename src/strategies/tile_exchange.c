@@ -223,6 +223,9 @@ IceTSparseImage icetTileRecvImage(IceTEnum pname,
     buffer = layered ? recv_layered(pname, width, height, src, tag)
                      : recv_classic(pname, width, height, src, tag);
     if (buffer != NULL) {
+        /* header_fits bounded the used bytes by what arrived; the walk
+         * over the runs rejects corrupt ones before any consumer sees
+         * them. */
         image = icetSparseImageUnpackageFromReceive(buffer);
     }
     if (icetSparseImageIsNull(image)
