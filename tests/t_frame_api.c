@@ -1,4 +1,4 @@
-/* ranks: 1 2 3 */
+/* ranks: 1 2 3 4 */
 /* t_frame_api.c - the frame API around compositing: tiles, strategy
  * names, composite order, bounds, argument errors of the frame calls,
  * the recursion guard, and culling by projected bounds (a rank whose
