@@ -872,12 +872,9 @@ static int make_frames(frame_spec *fr)
     add_frame(fr, &k, "A2", CTX_A, K_COMPOSITE, 0, 0, BG_TEAL, 104);
     add_frame(fr, &k, "D1", CTX_D, K_LAYERED, 5, 1, BG_GREY, 105);
     add_frame(fr, &k, "B2", CTX_B, K_LAYERED, 3, 0, BG_GREY, 106);
-    /* Not radix-k: with SEQUENTIAL and radix-k a layered icetDrawFrame
-     * overruns the buffers of radix-k's first cut at 2 ranks and more
-     * (icetGetCompressedTileImageParts sizes them from the layer count
-     * before the callback has drawn). */
-    f = add_frame(fr, &k, "A3", CTX_A, K_LAYERED_DRAW, 2, 1, BG_TEAL, 107);
-    f->s.si = ICET_SINGLE_IMAGE_STRATEGY_BSWAP;
+    /* A's radix-k: a layered icetDrawFrame through radix-k's first cut
+     * once overran its parts (sized before the callback had drawn). */
+    add_frame(fr, &k, "A3", CTX_A, K_LAYERED_DRAW, 2, 1, BG_TEAL, 107);
     f = add_frame(fr, &k, "B3", CTX_B, K_DRAW, 0, 0, BG_GREY, 108);
     f->s.tiles = 1;
     f->s.display[0] = D_LAST;

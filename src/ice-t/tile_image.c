@@ -312,6 +312,9 @@ icetGetCompressedTileImageParts(IceTInt tile,
                        " parts.", who, (int)num_parts, (int)eventual_parts);
         return icetSparseImageNull();
     }
+    /* Drawn first: a layered callback's layer count, which sizes the
+     * parts, is known only then. */
+    source = tile_source(&info, source_viewport);
     layers = icetFrameLayeredSparseLayers();
     if (layers >= 0) {
         whole = icetGetStateBufferSparseLayeredImage(
@@ -341,7 +344,6 @@ icetGetCompressedTileImageParts(IceTInt tile,
             : icetSparseImageAssignBuffer(at, sizes[t], 1);
     }
 
-    source = tile_source(&info, source_viewport);
     if (icetImageIsNull(source)) return whole;  /* the parts stay cleared */
     shift_viewport(info.region, info.viewport[0], info.viewport[1],
                    target_viewport);
