@@ -11,6 +11,7 @@
 
 #include "sparse_records.h"
 #include "layered_private.h"
+#include "frame_state.h"
 
 #include <IceTDevImage.h>
 #include <IceTDevTiming.h>
@@ -201,22 +202,31 @@ typedef struct { IceTByte *out; } IceTClassicOut;
 #include "split_layered_hooks.h"
 #include "split_body.h"
 
-static IceTBoolean icet_layer_overflow = ICET_FALSE;
-static IceTBoolean icet_layer_check = ICET_TRUE;
-
+/* The overflow facts live in the frame state (frame_state.h). */
 void icetLayeredResetOverflow(void)
 {
-    icet_layer_overflow = ICET_FALSE;
+    IceTFrameState *frame = icetFrameState();
+    if (frame != NULL) frame->overflowed = ICET_FALSE;
 }
 
 IceTBoolean icetLayeredOverflowed(void)
 {
-    return icet_layer_overflow;
+    const IceTFrameState *frame = icetFrameState();
+    return frame != NULL && frame->overflowed;
 }
 
 void icetLayeredSetOverflowCheck(IceTBoolean check)
 {
-    icet_layer_check = check ? ICET_TRUE : ICET_FALSE;
+    IceTFrameState *frame = icetFrameState();
+    if (frame != NULL) frame->overflow_check = check ? ICET_TRUE : ICET_FALSE;
+}
+
+/* Whether merges must expect lists longer than IceTLayerCount holds (no
+ * context: they must). */
+static IceTBoolean icetLayeredCheckOverflow(void)
+{
+    const IceTFrameState *frame = icetFrameState();
+    return frame == NULL || frame->overflow_check;
 }
 
 /* Merges the next k records of f and b (both active) into w.  color_bytes
@@ -349,7 +359,10 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
     b->frags_left = left_b;
     w->out = out;
     w->frags += frags;
-    if (overflow) icet_layer_overflow = ICET_TRUE;
+    if (overflow) {
+        IceTFrameState *frame = icetFrameState();
+        if (frame != NULL) frame->overflowed = ICET_TRUE;
+    }
 }
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte
@@ -732,12 +745,13 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
     }
     out = icetSparseImageRuns(dest_buffer);
     icetTimingLayerMergeBegin();
-    cut_before = icet_layer_overflow;
+    cut_before = icetLayeredOverflowed();
     end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
         ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
         : icetCompositeSparseLayeredFloat(&front, &back, n, out);
     icetTimingLayerMergeEnd();
-    if (!icet_layer_check && icet_layer_overflow && !cut_before) {
+    if (!icetLayeredCheckOverflow() && icetLayeredOverflowed()
+        && !cut_before) {
         /* The frame's layer counts ruled this out: a peer sent more
          * fragments than it declared.  The cut list is valid. */
         icetRaiseError(ICET_INVALID_VALUE, "%s: a pixel has more fragments"
@@ -764,7 +778,7 @@ IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
     IceTSparseCursor fc, bc;
     /* A pixel that could overflow keeps its front-most fragments: that
      * cut needs the merged list. */
-    if (icet_layer_check) return icetSparseImageNull();
+    if (icetLayeredCheckOverflow()) return icetSparseImageNull();
     if (!icetLayeredMergeInputs(front, back, who, &fc, &bc, &color_format,
                                 &width, &height)) {
         return icetSparseImageNull();

@@ -61,41 +61,44 @@
  * of pixel p.  A fragment is empty iff its alpha is exactly 0; a pixel's
  * fragments count up to the first empty one, and nothing after it is
  * read.  The depths read are checked as they are read (finite, in [0, 1],
- * non-decreasing); problems are noted here and raised once per image. */
+ * non-decreasing); problems are noted in the walk's findings and raised
+ * once per image. */
 
-static IceTSizeType icet_layers;        /* L of the source being encoded */
-static int icet_layered_bad_depth;      /* NaN or outside [0, 1] */
-static int icet_layered_bad_order;      /* a depth before its predecessor */
-static int icet_layered_ties;           /* equal depths in one pixel */
+#define ICET_FOUND_BAD_DEPTH 1u     /* NaN or outside [0, 1] */
+#define ICET_FOUND_BAD_ORDER 2u     /* a depth before its predecessor */
+#define ICET_FOUND_TIES      4u     /* equal depths in one pixel */
 
-static inline void icetLayeredCheckDepth(IceTFloat d, IceTFloat prev)
+static inline void icetLayeredCheckDepth(IceTFloat d, IceTFloat prev,
+                                         unsigned *findings)
 {
     if (!(d >= 0.0f && d <= 1.0f)) {
-        icet_layered_bad_depth = 1;
+        *findings |= ICET_FOUND_BAD_DEPTH;
     } else if (d < prev) {
-        icet_layered_bad_order = 1;
+        *findings |= ICET_FOUND_BAD_ORDER;
     } else if (d == prev) {
-        icet_layered_ties = 1;
+        *findings |= ICET_FOUND_TIES;
     }
 }
 
 static inline IceTSizeType icetLayeredCount(const IceTByte *cp,
                                             const IceTByte *dp,
+                                            IceTSizeType layers,
+                                            unsigned *findings,
                                             IceTSizeType color_bytes,
                                             IceTSizeType alpha_offset,
                                             int is_float)
 {
     IceTSizeType n = 0;
     IceTFloat prev = 0.0f;
-    while (n < icet_layers) {
+    while (n < layers) {
         const IceTByte *alpha = cp + n*color_bytes + alpha_offset;
         IceTFloat d;
         if (is_float ? icetLoadF32(alpha) == 0.0f : *alpha == 0) break;
         d = icetLoadF32(dp + 4*n);
         if (n == 0) {
-            if (!(d >= 0.0f && d <= 1.0f)) icet_layered_bad_depth = 1;
+            if (!(d >= 0.0f && d <= 1.0f)) *findings |= ICET_FOUND_BAD_DEPTH;
         } else {
-            icetLayeredCheckDepth(d, prev);
+            icetLayeredCheckDepth(d, prev, findings);
         }
         prev = d;
         n++;
@@ -148,18 +151,20 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
                                                  const IceTByte *cp,
                                                  const IceTByte *dp,
                                                  IceTSizeType *num,
+                                                 const IceTSizeType layers,
+                                                 unsigned *findings,
                                                  const IceTSizeType color_bytes,
                                                  const IceTSizeType alpha_offset,
                                                  const int is_float)
 {
     const IceTSizeType frag = color_bytes + 4;
-    const IceTSizeType layers = icet_layers;
     IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
     unsigned empty, bad = 0, order = 0, ties = 0, live;
     IceTFloat prev;
     IceTSizeType n, i;
     if (layers > ICET_LAYERED_FIXED_MAX) {
-        n = icetLayeredCount(cp, dp, color_bytes, alpha_offset, is_float);
+        n = icetLayeredCount(cp, dp, layers, findings, color_bytes,
+                             alpha_offset, is_float);
         icetLayeredCopyFragments(rec, cp, dp, n, color_bytes);
         icetStoreLayerCount(out, n);
         *num = n;
@@ -185,9 +190,9 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
         prev = d;
     }
     live = (1u << n) - 1u;
-    if (bad & live) icet_layered_bad_depth = 1;
-    if (order & live) icet_layered_bad_order = 1;
-    if (ties & live) icet_layered_ties = 1;
+    if (bad & live) *findings |= ICET_FOUND_BAD_DEPTH;
+    if (order & live) *findings |= ICET_FOUND_BAD_ORDER;
+    if (ties & live) *findings |= ICET_FOUND_TIES;
     icetStoreLayerCount(out, n);
     *num = n;
     return rec + n*frag;
@@ -196,17 +201,19 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
 /* Z_BUFFER with layered input: the front-most fragment is the pixel. */
 static inline int icetLayeredFrontActive(const IceTByte *cp,
                                          const IceTByte *dp,
+                                         IceTSizeType layers,
+                                         unsigned *findings,
                                          IceTSizeType alpha_offset,
                                          int is_float)
 {
     IceTFloat d;
-    if (icet_layers == 0) return 0;
+    if (layers == 0) return 0;
     if (is_float ? icetLoadF32(cp + alpha_offset) == 0.0f
                  : cp[alpha_offset] == 0) {
         return 0;
     }
     d = icetLoadF32(dp);
-    if (!(d >= 0.0f && d <= 1.0f)) icet_layered_bad_depth = 1;
+    if (!(d >= 0.0f && d <= 1.0f)) *findings |= ICET_FOUND_BAD_DEPTH;
     return 1;
 }
 
@@ -224,37 +231,41 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
 #define ICETC_FUNCTION        icetCompressLayeredUByte
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
-#define ICETC_ACTIVE(cp, dp)  (icet_layers > 0 && (cp)[3] != 0)
-#define ICETC_PIXEL_ELEMENTS  icet_layers
+#define ICETC_ACTIVE(cp, dp)  (walk->layers > 0 && (cp)[3] != 0)
+#define ICETC_PIXEL_ELEMENTS  walk->layers
 #define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
 #define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
-    ((n) = icetLayeredCount((cp), (dp), 4, 3, 0))
-#define ICETC_PUT_RECORD(out, cp, dp, n) \
-    ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), 4, 3, 0))
+    ((n) = icetLayeredCount((cp), (dp), walk->layers, walk->findings, 4, 3, 0))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), walk->layers,    \
+                                  walk->findings, 4, 3, 0))
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFloat
 #define ICETC_COLOR_BYTES     16
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  \
-    (icet_layers > 0 && icetLoadF32((cp) + 12) != 0.0f)
-#define ICETC_PIXEL_ELEMENTS  icet_layers
+    (walk->layers > 0 && icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_PIXEL_ELEMENTS  walk->layers
 #define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
 #define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
 #define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
-    ((n) = icetLayeredCount((cp), (dp), 16, 12, 1))
-#define ICETC_PUT_RECORD(out, cp, dp, n) \
-    ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), 16, 12, 1))
+    ((n) = icetLayeredCount((cp), (dp), walk->layers, walk->findings, 16, 12, \
+                            1))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), walk->layers,    \
+                                  walk->findings, 16, 12, 1))
 #include "compress_body.h"
 
 /* One layer (the common case): every active pixel has exactly one
  * fragment, so the count is a constant and the copies have fixed sizes.
  * Its depth is still checked as it is read. */
-static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp)
+static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp,
+                                               unsigned *findings)
 {
     const IceTFloat d = icetLoadF32(dp);
-    if (!(d >= 0.0f && d <= 1.0f)) icet_layered_bad_depth = 1;
+    if (!(d >= 0.0f && d <= 1.0f)) *findings |= ICET_FOUND_BAD_DEPTH;
     return 1;
 }
 
@@ -264,7 +275,7 @@ static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp)
 #define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
 #define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
 #define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne(dp))
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne((dp), walk->findings))
 #define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
@@ -274,22 +285,24 @@ static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp)
 #define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
 #define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
 #define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne(dp))
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((n) = icetLayeredCheckOne((dp), walk->findings))
 #define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFrontUByte
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
-#define ICETC_ACTIVE(cp, dp)  icetLayeredFrontActive((cp), (dp), 3, 0)
-#define ICETC_PIXEL_ELEMENTS  icet_layers
+#define ICETC_ACTIVE(cp, dp)  \
+    icetLayeredFrontActive((cp), (dp), walk->layers, walk->findings, 3, 0)
+#define ICETC_PIXEL_ELEMENTS  walk->layers
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFrontFloat
 #define ICETC_COLOR_BYTES     16
 #define ICETC_DEPTH_BYTES     4
-#define ICETC_ACTIVE(cp, dp)  icetLayeredFrontActive((cp), (dp), 12, 1)
-#define ICETC_PIXEL_ELEMENTS  icet_layers
+#define ICETC_ACTIVE(cp, dp)  \
+    icetLayeredFrontActive((cp), (dp), walk->layers, walk->findings, 12, 1)
+#define ICETC_PIXEL_ELEMENTS  walk->layers
 #include "compress_body.h"
 
 #undef ICET_LAYERED_RUN_EXTRA_
@@ -361,6 +374,7 @@ static void icetCompressWalkLayered(const IceTImage image,
     const IceTEnum in_color = icetImageGetColorFormat(image);
     const IceTSizeType layers = icetLayeredImageGetNumLayers(image);
     IceTByte *end = NULL;
+    unsigned findings = 0;
     IceTBoolean ok;
 
     if (icetImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT
@@ -402,10 +416,8 @@ static void icetCompressWalkLayered(const IceTImage image,
             return;
         }
     }
-    icet_layers = layers;
-    icet_layered_bad_depth = 0;
-    icet_layered_bad_order = 0;
-    icet_layered_ties = 0;
+    walk->layers = layers;
+    walk->findings = &findings;
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
         IceTByte *runs = icetSparseImageRuns(out);
         if (layers == 1) {
@@ -417,7 +429,7 @@ static void icetCompressWalkLayered(const IceTImage image,
                 ? icetCompressLayeredUByte(walk, runs)
                 : icetCompressLayeredFloat(walk, runs);
         }
-        if (icet_layered_ties) {
+        if (findings & ICET_FOUND_TIES) {
             icetLayeredCanonicalize(runs, end,
                                     icetColorFormatBytes(in_color));
         }
@@ -427,11 +439,12 @@ static void icetCompressWalkLayered(const IceTImage image,
             : icetCompressLayeredFrontFloat(walk, icetSparseImageRuns(out));
     }
     icetSparseImageSetUsedBytes(out, end);
-    if (icet_layered_bad_depth) {
+    walk->findings = NULL;
+    if (findings & ICET_FOUND_BAD_DEPTH) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: a fragment has a depth that"
                        " is NaN or outside [0, 1].", who);
     }
-    if (icet_layered_bad_order) {
+    if (findings & ICET_FOUND_BAD_ORDER) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: the fragments of a pixel"
                        " are not sorted front to back.", who);
     }

@@ -40,6 +40,8 @@
  *                         the body layered).  It may write up to a pixel's
  *                         worth of fragments, the record's share of the
  *                         bound, past its end.
+ * Hooks may read the body's parameter `walk` (a layered source keeps its
+ * layer count and a pointer to its findings there).
  * A record is, for each of its n fragments, colour bytes then depth bytes.
  * Classic records made of one array only (colour-only or depth-only) are
  * copied a whole active stretch per memcpy.
@@ -57,6 +59,8 @@ typedef struct {
     IceTSizeType source_y;
     IceTSizeType first;         /* target pixels encoded: [first, */
     IceTSizeType count;         /*                     first + count) */
+    IceTSizeType layers;        /* layered source: fragments a pixel */
+    unsigned *findings;         /* layered source: what its hooks noted */
 } IceTCompressWalk;
 #endif
 

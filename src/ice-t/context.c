@@ -52,6 +52,7 @@ icetCreateContext(IceTCommunicator comm)
     }
     context->magic = ICET_CONTEXT_MAGIC;
     context->communicator = duplicate;
+    icetFrameStateReset(&context->frame);
     context->state = icetStateCreate();
     if (context->state == NULL) {
         duplicate->Destroy(duplicate);
@@ -157,4 +158,18 @@ icetGetCommunicator(void)
         return NULL;
     }
     return current_context->communicator;
+}
+
+IceTFrameState *icetFrameState(void)
+{
+    return current_context != NULL ? &current_context->frame : NULL;
+}
+
+void icetFrameStateReset(IceTFrameState *frame)
+{
+    frame->overflow_check = ICET_TRUE;
+    frame->si_layered = ICET_FALSE;
+    frame->blend_pieces = ICET_FALSE;
+    frame->in_callback = ICET_FALSE;
+    frame->overflowed = ICET_FALSE;
 }

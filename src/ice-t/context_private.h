@@ -11,12 +11,15 @@
 #include <IceT.h>
 #include <IceTDevState.h>
 
+#include "frame_state.h"
+
 #define ICET_CONTEXT_MAGIC ((IceTEnum)0x12358D15)
 
 struct IceTContextStruct {
     IceTEnum magic;
     IceTState state;
     IceTCommunicator communicator;
+    IceTFrameState frame;       /* the frame being drawn (frame_state.h) */
 };
 
 /* The state of the current context, or NULL (no diagnostic raised). */

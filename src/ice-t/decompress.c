@@ -87,8 +87,6 @@ typedef IceTSizeType (*IceTDecodeFunction)(const IceTByte *, const IceTByte *,
                                            IceTSizeType, IceTByte *,
                                            IceTByte *, const IceTByte *);
 
-static IceTByte icet_no_color[4];
-
 /* The decoder for these formats (chosen once per call, not per pixel). */
 static IceTDecodeFunction icetDecoder(IceTEnum sparse_color,
                                       IceTBoolean record_depth,
@@ -217,7 +215,8 @@ static void icetDecompressCommon(const IceTSparseImage compressed_image,
     const IceTInt *header;
     IceTEnum sparse_color, sparse_depth;
     IceTSizeType num_pixels, image_pixels, pixel_size, done;
-    IceTByte *color_out = icet_no_color;
+    IceTByte no_color[4];         /* where no colour is written */
+    IceTByte *color_out = no_color;
     IceTByte *depth_out = NULL;
     IceTEnum image_depth;
     IceTByte background[16];

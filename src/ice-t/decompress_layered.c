@@ -474,9 +474,6 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
 #define ICETS_NAME(x) x##BlendOut
 #include "split_body.h"
 
-/* The float background of the merge being blended (set per image). */
-static IceTFloat icet_merge_blend_bg[4];
-
 /* The next k records of c, where the other input has no pixel. */
 ICET_ALWAYS_INLINE void icetBlendCopyStretch(IceTSparseCursor *c,
                                              IceTSparseWriter *w,
@@ -484,7 +481,7 @@ ICET_ALWAYS_INLINE void icetBlendCopyStretch(IceTSparseCursor *c,
                                              const int is_float,
                                              const int with_depth)
 {
-    w->out = icetBlendRecords(c, k, w->out, icet_merge_blend_bg, is_float,
+    w->out = icetBlendRecords(c, k, w->out, c->blend_bg, is_float,
                               with_depth);
     w->active += (IceTUInt)k;
 }
@@ -499,10 +496,10 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 {
     const IceTSizeType color_bytes = is_float ? 16 : 4;
     const IceTSizeType frag = color_bytes + 4;
-    const IceTFloat bg_r = icet_merge_blend_bg[0];
-    const IceTFloat bg_g = icet_merge_blend_bg[1];
-    const IceTFloat bg_b = icet_merge_blend_bg[2];
-    const IceTFloat bg_a = icet_merge_blend_bg[3];
+    const IceTFloat bg_r = f->blend_bg[0];
+    const IceTFloat bg_g = f->blend_bg[1];
+    const IceTFloat bg_b = f->blend_bg[2];
+    const IceTFloat bg_a = f->blend_bg[3];
     const IceTByte *pf = f->pos, *pb = b->pos;
     IceTSizeType left_f = f->frags_left, left_b = b->frags_left, i;
     IceTByte *out = w->out;
@@ -638,7 +635,9 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     out = icetBlendedImageInBuffer(buffer_pname, color_format, width, height,
                                    0, who);
     if (icetSparseImageHeader(out) == NULL) return out;
-    memcpy(icet_merge_blend_bg, bg.color, sizeof(icet_merge_blend_bg));
+    /* bg outlives the merge below, which reads it through the cursors. */
+    front->blend_bg = bg.color;
+    back->blend_bg = bg.color;
     is_float = icetColorFormatBytes(color_format) == 16;
     with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
     runs = icetSparseImageRuns(out);

@@ -45,6 +45,8 @@ typedef struct {
     IceTSizeType pixels_left;   /* not yet covered by a loaded run */
     const IceTByte *end;        /* end of the input's used bytes */
     IceTSizeType unit;
+    const IceTFloat *blend_bg;  /* a merge that blends: the background it
+                                   puts under (on its front cursor) */
 } IceTSparseCursor;
 
 /* inactive and active are apart for the same reason as the cursor's. */

@@ -93,6 +93,7 @@ ICETS_STATIC_ void ICETS_NAME(CursorInit)(IceTSparseCursor *c,
     c->frags_left = 0;
     c->pixels_left = num_pixels;
     c->unit = unit;
+    c->blend_bg = NULL;
 }
 
 /* Loads the next run header; ICET_FALSE if it is not all there. */

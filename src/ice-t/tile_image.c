@@ -17,13 +17,23 @@
 #include <IceTDevTiming.h>
 
 #include "frame_private.h"
+#include "frame_state.h"
 #include "layered_private.h"
 
 #include <stddef.h>
 
-/* Set while the draw callback runs: a callback asking for a tile image
- * would otherwise render itself forever. */
-static IceTBoolean in_callback = ICET_FALSE;
+/* The frame notes while the draw callback runs (frame_state.h): a callback
+ * asking for a tile image would otherwise render itself forever. */
+static IceTBoolean in_callback(void)
+{
+    const IceTFrameState *frame = icetFrameState();
+    return frame != NULL && frame->in_callback;
+}
+
+static void set_in_callback(IceTFrameState *frame, IceTBoolean running)
+{
+    if (frame != NULL) frame->in_callback = running;
+}
 
 typedef struct {
     IceTInt viewport[4];   /* the tile, global coordinates */
@@ -59,7 +69,7 @@ static IceTBoolean get_tile_info(IceTInt tile, tile_info *info,
      * ask for a tile), but the caller's buffers of icetCompositeImage
      * are gone by then. */
     icetGetBooleanv(ICET_IS_DRAWING_FRAME, &drawing);
-    if (in_callback) {
+    if (in_callback()) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s called from the draw callback.", who);
         return ICET_FALSE;
@@ -131,17 +141,18 @@ static IceTImage render_layered(const IceTInt *window,
 {
     IceTDouble projection[16];
     const IceTVoid *color = NULL, *depth = NULL;
+    IceTFrameState *frame = icetFrameState();
     IceTInt layers;
     icetGetViewportProject(window[0], window[1], window[2], window[3],
                            projection);
     icetMatrixPostMultiply(projection,
                            icetUnsafeStateGetDouble(ICET_PROJECTION_MATRIX));
     icetTimingRenderBegin();
-    in_callback = ICET_TRUE;
+    set_in_callback(frame, ICET_TRUE);
     layers = icetFrameLayeredCallback()(
         projection, icetUnsafeStateGetDouble(ICET_MODELVIEW_MATRIX),
         readback, &color, &depth);
-    in_callback = ICET_FALSE;
+    set_in_callback(frame, ICET_FALSE);
     icetTimingRenderEnd();
     if (layers < 0 || (IceTInt64)layers > ICET_LAYER_COUNT_MAX
         || (layers > 0 && (color == NULL || depth == NULL))) {
@@ -171,6 +182,7 @@ static IceTImage render_tile(const tile_info *info,
     IceTDouble projection[16];
     IceTDrawCallbackType callback;
     const IceTVoid **stored;
+    IceTFrameState *frame = icetFrameState();
     IceTImage image;
 
     if (!info->contained && !icetIsEnabled(ICET_RENDER_EMPTY_IMAGES)) {
@@ -221,10 +233,10 @@ static IceTImage render_tile(const tile_info *info,
                            icetUnsafeStateGetDouble(ICET_PROJECTION_MATRIX));
 
     icetTimingRenderBegin();
-    in_callback = ICET_TRUE;
+    set_in_callback(frame, ICET_TRUE);
     callback(projection, icetUnsafeStateGetDouble(ICET_MODELVIEW_MATRIX),
              icetUnsafeStateGetFloat(ICET_BACKGROUND_COLOR), readback, image);
-    in_callback = ICET_FALSE;
+    set_in_callback(frame, ICET_FALSE);
     icetTimingRenderEnd();
     icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 4, window);
     return image;

@@ -15,6 +15,7 @@
 #include <IceTDevState.h>
 #include <IceTDevTiming.h>
 
+#include "../ice-t/frame_state.h"
 #include "../ice-t/layered_private.h"
 
 #include <stddef.h>
@@ -50,19 +51,30 @@ void icetChainInitCut(IceTCompositeChain *chain,
 
 /* Layered images (doc/layered.md) go through the same steps; only their
  * buffers are sized from the images themselves (a layer count is not
- * known in advance) and their receives are not bounded. */
-static IceTBoolean layered_invocation = ICET_FALSE;
-
+ * known in advance) and their receives are not bounded.  Both facts are
+ * the frame's (frame_state.h). */
 void icetStrategySetLayered(IceTBoolean layered)
 {
-    layered_invocation = layered;
+    IceTFrameState *frame = icetFrameState();
+    if (frame != NULL) frame->si_layered = layered ? ICET_TRUE : ICET_FALSE;
 }
-
-static IceTBoolean blend_pieces = ICET_FALSE;
 
 void icetStrategySetBlendPieces(IceTBoolean blend)
 {
-    blend_pieces = blend;
+    IceTFrameState *frame = icetFrameState();
+    if (frame != NULL) frame->blend_pieces = blend ? ICET_TRUE : ICET_FALSE;
+}
+
+static IceTBoolean strategy_layered(void)
+{
+    const IceTFrameState *frame = icetFrameState();
+    return frame != NULL && frame->si_layered;
+}
+
+static IceTBoolean blend_pieces(void)
+{
+    const IceTFrameState *frame = icetFrameState();
+    return frame != NULL && frame->blend_pieces;
 }
 
 void icetChainBlendNext(IceTCompositeChain *chain)
@@ -83,7 +95,7 @@ static void chainComposite(IceTCompositeChain *chain,
     IceTSparseImage dest;
     if (chain->blend_next) {
         chain->blend_next = ICET_FALSE;
-        if (blend_pieces && icetSparseImageIsLayered(front)
+        if (blend_pieces() && icetSparseImageIsLayered(front)
             && icetSparseImageIsLayered(back)) {
             /* Null when this frame cannot: then merged as usual. */
             dest = icetSparseLayeredMergeBlendAlloc(front, back,
@@ -531,7 +543,7 @@ IceTSparseImage icetStrategyEmptyPiece(void)
 IceTSparseImage icetStrategyClearedImage(IceTSizeType width,
                                          IceTSizeType height)
 {
-    if (layered_invocation) {
+    if (strategy_layered()) {
         return icetGetStateBufferSparseLayeredImage(ICET_SI_EMPTY_BUF, width,
                                                     height, 0);
     }
