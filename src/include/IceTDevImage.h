@@ -225,8 +225,10 @@ ICET_EXPORT IceTSizeType icetGetInterlaceOffset(
  * buffers of icetCompositeImage.  Only the contained viewport is read;
  * everything else is background.  icetGetTileImage writes a full image of
  * the tile's size; icetGetCompressedTileImage returns a sparse image in
- * ICET_SPARSE_TILE_BUFFER, valid until the next call.  Only while a frame
- * is being drawn (else ICET_INVALID_OPERATION). */
+ * ICET_SPARSE_TILE_BUFFER, valid until the next call.  Allowed while a
+ * frame is being drawn, and after one drawn by icetDrawFrame (the callback
+ * renders again); after icetCompositeImage, before any frame, or from
+ * inside the draw callback it raises ICET_INVALID_OPERATION. */
 ICET_EXPORT void icetGetTileImage(IceTInt tile, IceTImage image);
 ICET_EXPORT IceTSparseImage icetGetCompressedTileImage(IceTInt tile);
 
@@ -288,13 +290,27 @@ ICET_EXPORT void icetImageCorrectBackground(IceTImage image);
 /* Clears to ICET_TRUE_BACKGROUND_COLOR. */
 ICET_EXPORT void icetClearImageTrueBackground(IceTImage image);
 
-/* ---- Layered images (semantics.md section 11; doc/layered.md) ----------
+/* ---- Layered images (doc/layered.md) ----------------------------------
  * A layered image holds num_layers fragments per pixel (premultiplied
  * colour and depth); its sparse form stores per pixel the count of active
- * fragments.  The non-Alloc operations on sparse layered images write into
- * buffers the caller sized with icetSparseLayeredImageBufferSize* for at
- * least the input's layer count; the *Alloc ones size state buffers
- * themselves. */
+ * fragments.  Byte formats (bit 0 of the magic number marks them):
+ *   - Layered image of pointers (magic 0x004D5101): the 28-byte header
+ *     (bytes used -1), the IceTLayerCount at byte 28 padded to a
+ *     multiple of the pointer size, then the colour and the depth pointer
+ *     (on LP64 at bytes 36 and 44; 52 bytes in all).
+ *   - Sparse layered image (magic 0x004D6001, depth format always
+ *     DEPTH_FLOAT): runs of
+ *       u32 inactive_count, u32 active_count, u32 active_fragments,
+ *     then per active pixel its IceTLayerCount n and n fragments (colour
+ *     bytes, then the float depth), nothing padded.  Fragments are in the
+ *     merge order: nearer depth first, equal depths by memcmp of their
+ *     colour bytes, then -0 before +0.  A cleared image is the one run
+ *     (width*height, 0, 0): 40 bytes.  Example (RGBA_UBYTE, 8-bit counts;
+ *     pixels with 0, 2 and 1 fragments): (1,2,3) [1 + 2*8] [1 + 8]
+ *     = 28 + 12 + 17 + 9 = 66 bytes.
+ * The non-Alloc operations on sparse layered images write into buffers
+ * the caller sized with icetSparseLayeredImageBufferSize* for at least the
+ * input's layer count; the *Alloc ones size state buffers themselves. */
 ICET_EXPORT IceTSizeType icetLayeredImageBufferSize(
                                                 IceTSizeType width,
                                                 IceTSizeType height,
@@ -348,7 +364,11 @@ ICET_EXPORT void icetSparseImageSwap(IceTSparseImage *image1,
                                      IceTSparseImage *image2);
 /* As icetSparseImageSplit / Interlace / icetCompressedCompressedComposite,
  * classic or layered, with outputs in state buffers sized from the
- * inputs' used bytes; the results cannot be resized (capacity 0). */
+ * inputs' used bytes.  Each result is made for its own pixel count (it
+ * may be shrunk, and regrown up to that count).  A layered result's buffer
+ * is sized from the inputs' bytes, not with
+ * icetSparseLayeredImageBufferSize*, so it is no output buffer for the
+ * non-Alloc operations. */
 ICET_EXPORT void icetSparseImageSplitAlloc(
                                         const IceTSparseImage in_image,
                                         IceTSizeType in_image_offset,
