@@ -487,7 +487,8 @@ ICET_EXPORT void icetPhysicalRenderSize(IceTInt width, IceTInt height);
 
 /* Object-space points whose convex hull holds this rank's geometry, used
  * to skip tiles and pixels it cannot touch.  Without any, the geometry
- * may cover the whole display. */
+ * may cover the whole display; a count below 1 clears them, whatever the
+ * other arguments. */
 ICET_EXPORT void icetBoundingVertices(IceTInt size, IceTEnum type,
                                       IceTSizeType stride,
                                       IceTSizeType count,

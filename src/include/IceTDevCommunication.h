@@ -142,8 +142,9 @@ typedef IceTSizeType (*IceTCommProbeFunction)(IceTCommunicator self,
                                               int tag);
 
 /* The table is process-wide (communicators outlive contexts).  Registering
- * again replaces the function.  A communicator must unregister before it is
- * freed, or a later one at the same address would inherit its entry. */
+ * again replaces the function; registering NULL unregisters.  A
+ * communicator must unregister before it is freed, or a later one at the
+ * same address would inherit its entry. */
 ICET_EXPORT void icetCommRegisterProbe(IceTCommunicator comm,
                                        IceTCommProbeFunction probe);
 ICET_EXPORT void icetCommUnregisterProbe(IceTCommunicator comm);

@@ -1,7 +1,8 @@
 /* IceTDevDiagnostics.h - raising errors, warnings and debug messages.
  *
  * A diagnostic records its code for icetGetError (an error replaces a
- * stored warning, never the reverse) and is printed when the context's
+ * stored warning, never the reverse; otherwise the first code stays until
+ * icetGetError reads it) and is printed when the context's
  * ICET_DIAGNOSTIC_LEVEL asks for its level.
  */
 
@@ -25,7 +26,8 @@ ICET_EXPORT void icetRaiseDiagnostic(IceTEnum type,
 #endif
     ;
 
-/* Called on every error in debug builds; a place for a breakpoint. */
+/* Called on every error, in every build type; it does nothing and is
+ * there to hold a debugger breakpoint. */
 ICET_EXPORT void icetDebugBreak(void);
 
 #define icetRaiseError(type, ...) \

@@ -34,7 +34,7 @@ extern "C" {
 
 /* ---- Multi-tile strategies -------------------------------------------- */
 
-/* True for the strategies this build implements. */
+/* True for the five ICET_STRATEGY_* values (all are implemented). */
 ICET_STRATEGY_EXPORT IceTBoolean icetStrategyValid(IceTEnum strategy);
 /* "Direct", "Sequential", "Split", "Reduce", "Virtual Tree"; "<Invalid>"
  * with an ICET_INVALID_ENUM error for anything else. */
@@ -43,8 +43,9 @@ ICET_STRATEGY_EXPORT const char *icetStrategyNameFromEnum(IceTEnum strategy);
 ICET_STRATEGY_EXPORT IceTBoolean icetStrategySupportsOrdering(
                                                 IceTEnum strategy);
 /* Runs the strategy for the current frame (collective) and returns the
- * image of the tile this rank displays, or the null image.  A strategy
- * that is not implemented raises ICET_INVALID_ENUM. */
+ * image of the tile this rank displays, or the null image.  Anything but
+ * an ICET_STRATEGY_* value raises ICET_INVALID_ENUM and gives the null
+ * image. */
 ICET_STRATEGY_EXPORT IceTImage icetInvokeStrategy(IceTEnum strategy);
 
 /* ---- Single-image strategies ------------------------------------------ */
@@ -52,7 +53,7 @@ ICET_STRATEGY_EXPORT IceTImage icetInvokeStrategy(IceTEnum strategy);
 ICET_STRATEGY_EXPORT IceTBoolean icetSingleImageStrategyValid(
                                                 IceTEnum strategy);
 /* "Automatic", "Binary Swap", "Binary Tree", "Radix-k", "Radix-kr",
- * "Folded Binary Swap"; "<Unknown>" (and an ICET_INVALID_ENUM error) for
+ * "Folded Binary Swap"; "<Invalid>" (and an ICET_INVALID_ENUM error) for
  * anything else. */
 ICET_STRATEGY_EXPORT const char *icetSingleImageStrategyNameFromEnum(
                                                 IceTEnum strategy);

@@ -2,7 +2,10 @@
  *
  * Begin/End pairs add the elapsed wall time to their variable.  Timers of
  * the phases (render, buffer read/write, compress, interlace, blend,
- * collect) do not nest with one another.
+ * collect, layer merge) do not nest with one another; the draw-frame timer
+ * (ICET_TOTAL_DRAW_TIME) encloses them.  A Begin while another phase runs,
+ * or an End of a phase that is not running, raises
+ * ICET_SANITY_CHECK_FAIL and changes nothing.
  */
 
 #ifndef ICET_DEV_TIMING_H
@@ -31,7 +34,8 @@ ICET_EXPORT void icetTimingBlendBegin(void);
 ICET_EXPORT void icetTimingBlendEnd(void);
 ICET_EXPORT void icetTimingCollectBegin(void);
 ICET_EXPORT void icetTimingCollectEnd(void);
-/* Merging fragment lists of layered images (ICET_LAYER_MERGE_TIME). */
+/* Merging fragment lists of layered images: the time is added to
+ * ICET_LAYER_MERGE_TIME and to ICET_BLEND_TIME. */
 ICET_EXPORT void icetTimingLayerMergeBegin(void);
 ICET_EXPORT void icetTimingLayerMergeEnd(void);
 ICET_EXPORT void icetTimingDrawFrameBegin(void);
