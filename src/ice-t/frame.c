@@ -292,7 +292,7 @@ icetDrawFrame(const IceTDouble *projection_matrix,
     ok = frame_allowed("icetDrawFrame");
     callback = icetUnsafeStateGetPointer(ICET_DRAW_FUNCTION);
     if (ok && (callback == NULL || callback[0] == NULL)
-        && icetFrameLayeredCallback() == NULL) {
+        && icetTileLayeredCallback() == NULL) {
         icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
         ok = ICET_FALSE;
     }
@@ -309,38 +309,60 @@ icetDrawFrame(const IceTDouble *projection_matrix,
     }
 }
 
-IceTImage
-icetCompositeImage(const IceTVoid *color_buffer,
-                   const IceTVoid *depth_buffer,
-                   const IceTInt *valid_pixels_viewport,
-                   const IceTDouble *projection_matrix,
-                   const IceTDouble *modelview_matrix,
-                   const IceTFloat *background_color)
+/* The image of the caller's buffers, of the full global viewport; the null
+ * image after an error (raised). */
+static IceTImage caller_image(const IceTFrameBuffers *buffers,
+                              IceTSizeType width,
+                              IceTSizeType height)
+{
+    IceTEnum mode = 0;
+    const IceTBoolean correct = ICET_FALSE;
+    if (buffers->layers < 0) {
+        return icetGetStatePointerImage(ICET_RENDER_BUFFER, width, height,
+                                        buffers->color, buffers->depth);
+    }
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
+    if (mode == ICET_COMPOSITE_MODE_BLEND) {
+        /* The final blend already puts the true background under. */
+        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION, correct);
+    }
+    return icetGetStatePointerLayeredImage(ICET_RENDER_BUFFER, width, height,
+                                           (IceTLayerCount)buffers->layers,
+                                           buffers->color, buffers->depth);
+}
+
+IceTImage icetFrameComposite(const IceTFrameBuffers *buffers,
+                             const IceTInt *valid_pixels_viewport,
+                             const IceTDouble *projection_matrix,
+                             const IceTDouble *modelview_matrix,
+                             const IceTFloat *background_color,
+                             const char *who)
 {
     IceTEnum cformat = 0, dformat = 0;
     IceTInt global[4] = { 0, 0, 0, 0 };
     IceTInt buffer_rect[4];
     IceTInt valid[4];
-    IceTImage buffers = icetImageNull();
+    IceTImage image = icetImageNull();
     IceTBoolean ok;
 
-    if (!frame_not_nested("icetCompositeImage")) return icetImageNull();
-    ok = frame_allowed("icetCompositeImage");
+    if (!frame_not_nested(who)) return icetImageNull();
+    ok = frame_allowed(who);
     icetGetEnumv(ICET_COLOR_FORMAT, &cformat);
     icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
-    if (ok && ((cformat != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
-               || (dformat != ICET_IMAGE_DEPTH_NONE && depth_buffer == NULL))) {
+    if (ok && buffers->layers < 0
+        && ((cformat != ICET_IMAGE_COLOR_NONE && buffers->color == NULL)
+            || (dformat != ICET_IMAGE_DEPTH_NONE && buffers->depth == NULL))) {
         icetRaiseError(ICET_INVALID_VALUE,
-                       "icetCompositeImage: a buffer is needed for every"
-                       " format that is not NONE (colour %p, depth %p).",
-                       color_buffer, depth_buffer);
+                       "%s: a buffer is needed for every format that is not"
+                       " NONE (colour %p, depth %p).", who, buffers->color,
+                       buffers->depth);
         ok = ICET_FALSE;
     }
     if (ok && valid_pixels_viewport != NULL
         && (valid_pixels_viewport[2] < 0 || valid_pixels_viewport[3] < 0)) {
         icetRaiseError(ICET_INVALID_VALUE,
-                       "icetCompositeImage: valid pixels viewport of"
-                       " negative size %dx%d.", (int)valid_pixels_viewport[2],
+                       "%s: valid pixels viewport of negative size %dx%d.",
+                       who, (int)valid_pixels_viewport[2],
                        (int)valid_pixels_viewport[3]);
         ok = ICET_FALSE;
     }
@@ -350,10 +372,9 @@ icetCompositeImage(const IceTVoid *color_buffer,
         icetGetIntegerv(ICET_GLOBAL_VIEWPORT, global);
         icetStateSetBoolean(ICET_PRE_RENDERED, ICET_TRUE); /* caller's */
         /* May refuse (a layered image too large to address): agreed too. */
-        buffers = icetFrameCallerBuffers(global[2], global[3], color_buffer,
-                                         depth_buffer);
+        image = caller_image(buffers, global[2], global[3]);
     }
-    if (!frame_agree(ok && !icetImageIsNull(buffers), "icetCompositeImage")) {
+    if (!frame_agree(ok && !icetImageIsNull(image), who)) {
         if (ok) icetTimingDrawFrameEnd();
         return icetImageNull();
     }
@@ -373,4 +394,21 @@ icetCompositeImage(const IceTVoid *color_buffer,
         icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 0, NULL); /* all valid */
     }
     return draw_frame(valid_pixels_viewport != NULL ? valid : NULL);
+}
+
+IceTImage
+icetCompositeImage(const IceTVoid *color_buffer,
+                   const IceTVoid *depth_buffer,
+                   const IceTInt *valid_pixels_viewport,
+                   const IceTDouble *projection_matrix,
+                   const IceTDouble *modelview_matrix,
+                   const IceTFloat *background_color)
+{
+    IceTFrameBuffers buffers;
+    buffers.color = color_buffer;
+    buffers.depth = depth_buffer;
+    buffers.layers = -1;
+    return icetFrameComposite(&buffers, valid_pixels_viewport,
+                              projection_matrix, modelview_matrix,
+                              background_color, "icetCompositeImage");
 }

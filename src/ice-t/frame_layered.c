@@ -2,11 +2,11 @@
  * a frame of icetCompositeImage whose buffers hold several fragments a
  * pixel.
  *
- * The frame itself is icetCompositeImage's; this file checks what is
- * particular to layered input (collectively, so that a bad argument on one
- * rank stops every rank instead of leaving the others waiting), makes the
- * buffers a layered pointer image, and reports a layer-count overflow to
- * every rank at the end.  BLEND mode blends over the requested background
+ * The frame itself is icetFrameComposite's (frame.c), handed the layered
+ * buffers; this file checks what is particular to layered input
+ * (collectively, so that a bad argument on one rank stops every rank
+ * instead of leaving the others waiting), tells the merges whether lists
+ * can overflow, and reports an overflow to every rank at the end.  BLEND mode blends over the requested background
  * in the last stage (decompress_layered.c), so there is no background
  * correction afterwards.  Z_BUFFER mode composites each rank's front-most
  * fragments as an ordinary image.
@@ -26,70 +26,12 @@
 
 #define LAYERED_COUNTS_BUF ICET_STRATEGY_BUFFER_15
 
-/* Set by icetCompositeLayeredImage for the icetCompositeImage it runs. */
-static IceTBoolean pending = ICET_FALSE;
-static IceTSizeType pending_layers = 0;
-static const IceTVoid *pending_color = NULL;
-static const IceTVoid *pending_depth = NULL;
-
-IceTImage icetFrameCallerBuffers(IceTSizeType width,
-                                 IceTSizeType height,
-                                 const IceTVoid *color_buffer,
-                                 const IceTVoid *depth_buffer)
-{
-    IceTEnum mode = 0;
-    const IceTBoolean correct = ICET_FALSE;
-    if (!pending) {
-        return icetGetStatePointerImage(ICET_RENDER_BUFFER, width, height,
-                                        color_buffer, depth_buffer);
-    }
-    pending = ICET_FALSE;
-    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
-    if (mode == ICET_COMPOSITE_MODE_BLEND) {
-        /* The final blend already puts the true background under. */
-        icetStateSetBoolean(ICET_NEED_BACKGROUND_CORRECTION, correct);
-    }
-    return icetGetStatePointerLayeredImage(ICET_RENDER_BUFFER, width, height,
-                                           (IceTLayerCount)pending_layers,
-                                           pending_color, pending_depth);
-}
-
-IceTSizeType icetFrameLayeredSparseLayers(void)
-{
-    IceTBoolean pre_rendered = ICET_FALSE;
-    IceTEnum mode = 0;
-    IceTImage buffers = icetImageNull();
-    icetGetBooleanv(ICET_PRE_RENDERED, &pre_rendered);
-    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
-    if (mode != ICET_COMPOSITE_MODE_BLEND) return -1;
-    if (icetStateGetType(ICET_RENDER_BUFFER) == ICET_VOID) {
-        buffers = icetRetrieveStateImage(ICET_RENDER_BUFFER);
-    }
-    if (!pre_rendered && icetFrameLayeredCallback() != NULL) {
-        /* Drawn layered; a tile not rendered gets a cleared image. */
-        return icetImageIsLayered(buffers)
-            ? icetLayeredImageGetNumLayers(buffers) : 0;
-    }
-    if (!pre_rendered || !icetImageIsLayered(buffers)) return -1;
-    return icetLayeredImageGetNumLayers(buffers);
-}
-
 /* ---- The layered draw callback ------------------------------------------ */
 
 void icetLayeredDrawCallback(IceTLayeredDrawCallbackType callback)
 {
     /* A data pointer, as for icetDrawCallback. */
     icetStateSetPointer(ICET_LAYERED_DRAW_FUNCTION, (const IceTVoid *)callback);
-}
-
-IceTLayeredDrawCallbackType icetFrameLayeredCallback(void)
-{
-    if (icetStateGetType(ICET_LAYERED_DRAW_FUNCTION) != ICET_POINTER
-        || icetStateGetNumEntries(ICET_LAYERED_DRAW_FUNCTION) < 1) {
-        return NULL;
-    }
-    return (IceTLayeredDrawCallbackType)
-        icetUnsafeStateGetPointer(ICET_LAYERED_DRAW_FUNCTION)[0];
 }
 
 /* Formats and strategy of the current state can composite layered
@@ -119,7 +61,7 @@ static IceTBoolean layered_settings_valid(const char *who)
 
 IceTBoolean icetFrameLayeredDrawAllowed(void)
 {
-    return icetFrameLayeredCallback() == NULL
+    return icetTileLayeredCallback() == NULL
         || layered_settings_valid("icetDrawFrame");
 }
 
@@ -127,7 +69,7 @@ void icetFrameLayeredDrawBegin(void)
 {
     IceTEnum mode = 0;
     const IceTBoolean correct = ICET_FALSE;
-    if (icetFrameLayeredCallback() == NULL) return;
+    if (icetTileLayeredCallback() == NULL) return;
     icetLayeredResetOverflow();
     icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
@@ -141,7 +83,7 @@ void icetFrameLayeredDrawEnd(void)
     IceTInt flag, ranks = 1, i;
     IceTInt *flags;
     IceTBoolean any = ICET_FALSE;
-    if (icetFrameLayeredCallback() == NULL) return;
+    if (icetTileLayeredCallback() == NULL) return;
     /* Layer counts are known only once drawn: always ask everyone. */
     icetGetIntegerv(ICET_NUM_PROCESSES, &ranks);
     flags = icetGetStateBuffer(LAYERED_COUNTS_BUF,
@@ -191,8 +133,7 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
                                    const IceTFloat *background_color,
                                    const char *who)
 {
-    /* Never read: stands in for NULL buffers of a rank without layers. */
-    static const IceTFloat nothing[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+    IceTFrameBuffers buffers;
     IceTInt ranks = 1, mine, i;
     IceTInt *counts;
     IceTInt64 total = 0;
@@ -224,17 +165,14 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
     may_overflow = total > ICET_LAYER_COUNT_MAX;
 
     icetLayeredResetOverflow();
-    /* Merges test each pixel only when the counts could overflow. */
+    /* Merges need not expect long lists when the counts rule them out. */
     icetLayeredSetOverflowCheck(may_overflow);
-    pending = ICET_TRUE;
-    pending_layers = num_layers;
-    pending_color = num_layers > 0 ? color_buffer : NULL;
-    pending_depth = num_layers > 0 ? depth_buffer : NULL;
-    image = icetCompositeImage(num_layers > 0 ? color_buffer : nothing,
-                               num_layers > 0 ? depth_buffer : nothing,
-                               valid_pixels_viewport, projection_matrix,
-                               modelview_matrix, background_color);
-    pending = ICET_FALSE;
+    buffers.color = num_layers > 0 ? color_buffer : NULL;
+    buffers.depth = num_layers > 0 ? depth_buffer : NULL;
+    buffers.layers = num_layers;
+    image = icetFrameComposite(&buffers, valid_pixels_viewport,
+                               projection_matrix, modelview_matrix,
+                               background_color, who);
     icetLayeredSetOverflowCheck(ICET_TRUE);
 
     if (may_overflow) {

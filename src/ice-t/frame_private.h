@@ -20,19 +20,36 @@ void icetFrameRenderSize(IceTInt *width, IceTInt *height);
  * contained tiles, or a strip of the region. */
 void icetFrameProjectBounds(const IceTInt *valid_viewport);
 
-/* The image of the caller's buffers for icetCompositeImage; a layered
- * pointer image while icetCompositeLayeredImage runs (frame_layered.c). */
-IceTImage icetFrameCallerBuffers(IceTSizeType width,
-                                 IceTSizeType height,
-                                 const IceTVoid *color_buffer,
-                                 const IceTVoid *depth_buffer);
-/* The layer count of this frame's layered buffers, or -1 when the frame
- * composites classic images (or layered ones in Z_BUFFER mode, which go
- * through the classic path as their front-most fragments). */
-IceTSizeType icetFrameLayeredSparseLayers(void);
+/* The caller's buffers of a frame: classic (layers -1) or layered, with
+ * their layer count (0: this rank has no fragments; the buffers may then
+ * be NULL). */
+typedef struct {
+    const IceTVoid *color;
+    const IceTVoid *depth;
+    IceTInt layers;
+} IceTFrameBuffers;
+
+/* The frame of icetCompositeImage and icetCompositeLayeredImage, after the
+ * latter's own collective checks: checks the buffers and the valid-pixels
+ * viewport (agreed by every rank), then composites.  who names the public
+ * call in errors. */
+IceTImage icetFrameComposite(const IceTFrameBuffers *buffers,
+                             const IceTInt *valid_pixels_viewport,
+                             const IceTDouble *projection_matrix,
+                             const IceTDouble *modelview_matrix,
+                             const IceTFloat *background_color,
+                             const char *who);
+
+/* ---- Tiles (tile_image.c) ---------------------------------------------- */
+
+/* The layer count of the sparse images this frame's tiles give: the
+ * caller's layered buffers, or what a layered draw callback drew (0 before
+ * it drew); -1 when they are classic (also layered buffers in Z_BUFFER
+ * mode, which composite as their front-most fragments). */
+IceTSizeType icetTileSparseLayers(void);
 
 /* The layered draw callback, or NULL when none is set. */
-IceTLayeredDrawCallbackType icetFrameLayeredCallback(void);
+IceTLayeredDrawCallbackType icetTileLayeredCallback(void);
 /* Whether icetDrawFrame may draw: with a layered callback, the formats
  * and strategy must take layered images (else ICET_INVALID_OPERATION). */
 IceTBoolean icetFrameLayeredDrawAllowed(void);

@@ -35,6 +35,36 @@ static void set_in_callback(IceTFrameState *frame, IceTBoolean running)
     if (frame != NULL) frame->in_callback = running;
 }
 
+IceTLayeredDrawCallbackType icetTileLayeredCallback(void)
+{
+    if (icetStateGetType(ICET_LAYERED_DRAW_FUNCTION) != ICET_POINTER
+        || icetStateGetNumEntries(ICET_LAYERED_DRAW_FUNCTION) < 1) {
+        return NULL;
+    }
+    return (IceTLayeredDrawCallbackType)
+        icetUnsafeStateGetPointer(ICET_LAYERED_DRAW_FUNCTION)[0];
+}
+
+IceTSizeType icetTileSparseLayers(void)
+{
+    IceTBoolean pre_rendered = ICET_FALSE;
+    IceTEnum mode = 0;
+    IceTImage buffers = icetImageNull();
+    icetGetBooleanv(ICET_PRE_RENDERED, &pre_rendered);
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
+    if (mode != ICET_COMPOSITE_MODE_BLEND) return -1;
+    if (icetStateGetType(ICET_RENDER_BUFFER) == ICET_VOID) {
+        buffers = icetRetrieveStateImage(ICET_RENDER_BUFFER);
+    }
+    if (!pre_rendered && icetTileLayeredCallback() != NULL) {
+        /* Drawn layered; a tile not rendered gets a cleared image. */
+        return icetImageIsLayered(buffers)
+            ? icetLayeredImageGetNumLayers(buffers) : 0;
+    }
+    if (!pre_rendered || !icetImageIsLayered(buffers)) return -1;
+    return icetLayeredImageGetNumLayers(buffers);
+}
+
 typedef struct {
     IceTInt viewport[4];   /* the tile, global coordinates */
     IceTInt region[4];     /* contained viewport within it; may be empty */
@@ -149,7 +179,7 @@ static IceTImage render_layered(const IceTInt *window,
                            icetUnsafeStateGetDouble(ICET_PROJECTION_MATRIX));
     icetTimingRenderBegin();
     set_in_callback(frame, ICET_TRUE);
-    layers = icetFrameLayeredCallback()(
+    layers = icetTileLayeredCallback()(
         projection, icetUnsafeStateGetDouble(ICET_MODELVIEW_MATRIX),
         readback, &color, &depth);
     set_in_callback(frame, ICET_FALSE);
@@ -212,7 +242,7 @@ static IceTImage render_tile(const tile_info *info,
         return icetRetrieveStateImage(ICET_RENDER_BUFFER); /* already drawn */
     }
 
-    if (icetFrameLayeredCallback() != NULL) {
+    if (icetTileLayeredCallback() != NULL) {
         image = render_layered(window, readback, render_width,
                                render_height);
         icetStateSetIntegerv(ICET_RENDERED_VIEWPORT, 4, window);
@@ -279,7 +309,7 @@ icetGetCompressedTileImage(IceTInt tile)
         return icetSparseImageNull();
     }
     source = tile_source(&info, source_viewport);
-    layers = icetFrameLayeredSparseLayers();
+    layers = icetTileSparseLayers();
     if (layers >= 0) {
         sparse = icetGetStateBufferSparseLayeredImage(
             ICET_SPARSE_TILE_BUFFER, info.viewport[2], info.viewport[3],
@@ -327,7 +357,7 @@ icetGetCompressedTileImageParts(IceTInt tile,
     /* Drawn first: a layered callback's layer count, which sizes the
      * parts, is known only then. */
     source = tile_source(&info, source_viewport);
-    layers = icetFrameLayeredSparseLayers();
+    layers = icetTileSparseLayers();
     if (layers >= 0) {
         whole = icetGetStateBufferSparseLayeredImage(
             ICET_SPARSE_TILE_BUFFER, info.viewport[2], info.viewport[3], 0);

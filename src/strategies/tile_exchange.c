@@ -23,7 +23,7 @@
 
 IceTBoolean icetTileFrameLayered(void)
 {
-    return icetFrameLayeredSparseLayers() >= 0 ? ICET_TRUE : ICET_FALSE;
+    return icetTileSparseLayers() >= 0 ? ICET_TRUE : ICET_FALSE;
 }
 
 IceTBoolean icetTileFrameBegin(IceTTileFrame *f)
