@@ -172,11 +172,13 @@ static IceTImage run_frame(kind k, const inputs *in)
 static float *image_colors(IceTImage image, int n)
 {
     float *out;
+    IceTBoolean bytes;
     if (icetImageIsNull(image) || icetImageGetNumPixels(image) != n) {
         return NULL;
     }
     out = malloc(sizeof(float)*4*(size_t)n);
-    if (icetImageGetColorFormat(image) == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+    bytes = icetImageGetColorFormat(image) == ICET_IMAGE_COLOR_RGBA_UBYTE;
+    if (bytes) {
         const IceTUByte *c = icetImageGetColorcub(image);
         int i;
         for (i = 0; i < 4*n; i++) out[i] = (float)c[i];

@@ -361,7 +361,7 @@ static void check_bounds(void)
     TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 0);
     icetBoundingVertices(3, ICET_FLOAT, 16, 2, pts);
     TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 2);
-    icetBoundingVertices(0, ICET_VOID, 0, 0, NULL);
+    icetBoundingVertices(0, ICET_VOID, 0, 0, (const IceTVoid *)NULL);
     TH_CHECK_NO_ICET_ERROR();
     TH_CHECK_INT(get_int(ICET_NUM_BOUNDING_VERTS), 0);
     icetBoundingVertices(3, ICET_FLOAT, 16, 2, pts);

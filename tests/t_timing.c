@@ -148,9 +148,9 @@ static void layered_frame_times(void)
     }
     icetResetTiles();
     icetAddTile(0, 0, W, H, 0);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
-    icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+    TH_COLOR(RGBA_FLOAT);
+    TH_DEPTH(FLOAT);
+    TH_MODE(BLEND);
     icetStrategy(ICET_STRATEGY_SEQUENTIAL);
     icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_RADIXK);
     image = icetCompositeLayeredImage(color, depth, L, NULL, NULL, NULL, bg);

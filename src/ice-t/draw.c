@@ -131,8 +131,9 @@ icetBoundingVertices(IceTInt size, IceTEnum type,
      * say (IceT 2.2 does the same; icetBoundingVertices(0, ICET_VOID, 0, 0,
      * NULL) is the usual way to say "no bounds"). */
     if (count < 1) {
-        icetStateSetDoublev(ICET_GEOMETRY_BOUNDS, 0, NULL);
-        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, 0);
+        const IceTDouble none[1] = { 0.0 };
+        icetStateSetDoublev(ICET_GEOMETRY_BOUNDS, 0, none);
+        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, count < 0 ? 0 : count);
         return;
     }
 
