@@ -97,11 +97,11 @@ target_include_directories(IceTCore PUBLIC
   $<INSTALL_INTERFACE:${ICET_INSTALL_INCLUDE_DIR}>)
 target_compile_options(IceTCore PRIVATE ${ICET_WARNING_FLAGS}
   ${ICET_FUZZ_COVERAGE_FLAGS})
-# The layered blend is one code path on every machine: no fused
-# multiply-add (doc/layered.md, "Bitwise identity").
+# Every blend is one code path on every machine: no fused multiply-add
+# anywhere in the core, so a file that blends needs no list entry
+# (doc/layered.md, "Exactness and bitwise identity").
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/ice-t/decompress_layered.c
-    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  target_compile_options(IceTCore PRIVATE -ffp-contract=off)
 endif()
 if(UNIX)
   target_link_libraries(IceTCore PUBLIC m)

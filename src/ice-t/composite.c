@@ -191,7 +191,7 @@ typedef struct { IceTByte *out; } IceTClassicOut;
 /* ---- Layered: fragment lists merged by depth ----------------------------
  *
  * No blending here: a pixel's fragments from different ranks interleave in
- * depth, so they are kept until the last stage (decompress_layered.c).
+ * depth, so they are kept until the last stage (blend_layered.c).
  * The order is icetFragmentBefore's, so the merged bytes do not depend on
  * which image is the front argument.  A pixel whose merged count would not
  * fit IceTLayerCount keeps its front-most fragments and is noted. */

@@ -25,8 +25,8 @@ void icetStrategy(IceTEnum which)
 {
     if (!icetStrategyValid(which)) {
         icetRaiseError(ICET_INVALID_ENUM,
-                       "Strategy 0x%X is not a strategy or is not"
-                       " implemented yet.", (unsigned)which);
+                       "0x%X is not a multi-tile strategy.",
+                       (unsigned)which);
         return;
     }
     icetStateSetInteger(ICET_STRATEGY, (IceTInt)which);

@@ -7,7 +7,7 @@
  * (collectively, so that a bad argument on one rank stops every rank
  * instead of leaving the others waiting), tells the merges whether lists
  * can overflow, and reports an overflow to every rank at the end.  BLEND mode blends over the requested background
- * in the last stage (decompress_layered.c), so there is no background
+ * in the last stage (blend_layered.c), so there is no background
  * correction afterwards.  Z_BUFFER mode composites each rank's front-most
  * fragments as an ordinary image.
  */

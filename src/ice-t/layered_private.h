@@ -143,7 +143,7 @@ IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
                                        IceTInt64 num_pixels,
                                        IceTSizeType fragment_bytes);
 
-/* Layered decoding (decompress_layered.c, compiled without FP
+/* Layered decoding (blend_layered.c, compiled without FP
  * contraction): blends each pixel's fragments back to front over the true
  * background into color_out; depth_out (may be NULL) gets the front-most
  * depth, 1 for empty pixels.  Returns the pixels decoded. */
@@ -154,7 +154,7 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
                                IceTByte *color_out,
                                IceTByte *depth_out);
 
-/* The owner-side final blend (decompress_layered.c): every pixel of the
+/* The owner-side final blend (blend_layered.c): every pixel of the
  * sparse layered image blended as icetDecodeLayered does, into a classic
  * sparse image in state buffer buffer_pname whose decompression (without
  * background correction) gives the same bits as decompressing the layered
@@ -168,7 +168,7 @@ IceTInt64 icetBlendedImageBound64(IceTInt64 num_pixels,
                                   IceTEnum color_format);
 
 /* The last merge of a piece, blended in the same pass
- * (decompress_layered.c): the inputs' cursors (fresh, over width x height
+ * (blend_layered.c): the inputs' cursors (fresh, over width x height
  * pixels of layered color_format) merged and blended into the classic
  * sparse image icetSparseLayeredBlend would make of their merge, in state
  * buffer buffer_pname.  The caller rules out overflowing counts.  Returns

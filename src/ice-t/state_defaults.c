@@ -1,4 +1,5 @@
-/* state_defaults.c - the state of a freshly created context (state.md). */
+/* state_defaults.c - the state of a freshly created context: the values
+ * IceT 2.2 gives one, and this library's own layered state. */
 
 #include <IceT.h>
 #include <IceTDevContext.h>
@@ -76,7 +77,7 @@ set_process_defaults(void)
     icetStateSetIntegerv(ICET_DATA_REPLICATION_GROUP_SIZE, 1, &one);
 }
 
-/* One-value defaults, in the order of state.md's table.  Enumerations are
+/* One-value defaults, grouped as IceT.h declares them.  Enumerations are
  * stored as int; ICET_STRATEGY_UNDEFINED (0xFFFFFFFF) reads back as -1. */
 static const struct { IceTEnum pname; IceTInt value; } int_defaults[] = {
     { ICET_BACKGROUND_COLOR_WORD,  0 },

@@ -1,7 +1,7 @@
-/* select.c - the tables of strategies: names, ordering support, and
- * running one.  Multi-tile strategies (ICET_STRATEGY_*) come last; single-
- * image strategies are run after checking their arguments, so the
- * strategies themselves can trust them.
+/* select.c - the tables of strategies: names, ordering and layered
+ * support, and running one.  Multi-tile strategies (ICET_STRATEGY_*) come
+ * last; single-image strategies are run after checking their arguments,
+ * so the strategies themselves can trust them.
  */
 
 #include "common.h"
@@ -45,7 +45,7 @@ static const struct {
 #define NUM_SINGLE_IMAGE_STRATEGIES \
     (sizeof(single_image_strategies)/sizeof(single_image_strategies[0]))
 
-static int findStrategy(IceTEnum strategy)
+static int find_single_image_strategy(IceTEnum strategy)
 {
     size_t i;
     for (i = 0; i < NUM_SINGLE_IMAGE_STRATEGIES; i++) {
@@ -57,13 +57,13 @@ static int findStrategy(IceTEnum strategy)
 IceTBoolean
 icetSingleImageStrategyValid(IceTEnum strategy)
 {
-    return findStrategy(strategy) >= 0 ? ICET_TRUE : ICET_FALSE;
+    return find_single_image_strategy(strategy) >= 0 ? ICET_TRUE : ICET_FALSE;
 }
 
 const char *
 icetSingleImageStrategyNameFromEnum(IceTEnum strategy)
 {
-    int index = findStrategy(strategy);
+    int index = find_single_image_strategy(strategy);
     if (index < 0) {
         icetRaiseError(ICET_INVALID_ENUM,
                        "Invalid single image strategy 0x%X.",
@@ -135,7 +135,7 @@ static void invokeSingleImage(IceTEnum strategy,
                               IceTSparseImage *result_image,
                               IceTSizeType *piece_offset)
 {
-    int index = findStrategy(strategy);
+    int index = find_single_image_strategy(strategy);
 
     if (result_image == NULL || piece_offset == NULL) {
         icetRaiseError(ICET_INVALID_VALUE,
@@ -226,17 +226,15 @@ icetInvokeSingleImageStrategyCut(IceTEnum strategy,
 
 /* ---- Multi-tile strategies --------------------------------------------- */
 
-/* Names and ordering support are facts of the API for all five; only the
- * ones with a compose function are implemented (valid) in this build. */
+/* Names and ordering support are facts of the API. */
 typedef IceTImage (*IceTTileComposeFunction)(void);
 
 static const struct {
     IceTEnum strategy;
     const char *name;
     IceTBoolean supports_ordering;
-    IceTTileComposeFunction compose;   /* NULL: not implemented yet */
+    IceTTileComposeFunction compose;
 } tile_strategies[] = {
-    /* One line each; NULL until the strategy's file provides it. */
     { ICET_STRATEGY_DIRECT,     "Direct",       ICET_TRUE,  icetDirectCompose },
     { ICET_STRATEGY_SEQUENTIAL, "Sequential",   ICET_TRUE,  icetSequentialCompose },
     { ICET_STRATEGY_SPLIT,      "Split",        ICET_FALSE, icetSplitCompose },
@@ -246,7 +244,7 @@ static const struct {
 
 #define NUM_TILE_STRATEGIES (sizeof(tile_strategies)/sizeof(tile_strategies[0]))
 
-static int find_strategy(IceTEnum strategy)
+static int find_tile_strategy(IceTEnum strategy)
 {
     size_t i;
     for (i = 0; i < NUM_TILE_STRATEGIES; i++) {
@@ -258,14 +256,13 @@ static int find_strategy(IceTEnum strategy)
 IceTBoolean
 icetStrategyValid(IceTEnum strategy)
 {
-    int index = find_strategy(strategy);
-    return index >= 0 && tile_strategies[index].compose != NULL;
+    return find_tile_strategy(strategy) >= 0 ? ICET_TRUE : ICET_FALSE;
 }
 
 const char *
 icetStrategyNameFromEnum(IceTEnum strategy)
 {
-    int index = find_strategy(strategy);
+    int index = find_tile_strategy(strategy);
     if (index < 0) {
         icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
                        (unsigned)strategy);
@@ -277,7 +274,7 @@ icetStrategyNameFromEnum(IceTEnum strategy)
 IceTBoolean
 icetStrategySupportsOrdering(IceTEnum strategy)
 {
-    int index = find_strategy(strategy);
+    int index = find_tile_strategy(strategy);
     if (index < 0) {
         icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
                        (unsigned)strategy);
@@ -289,17 +286,42 @@ icetStrategySupportsOrdering(IceTEnum strategy)
 IceTImage
 icetInvokeStrategy(IceTEnum strategy)
 {
-    int index = find_strategy(strategy);
+    int index = find_tile_strategy(strategy);
     if (index < 0) {
         icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
                        (unsigned)strategy);
         return icetImageNull();
     }
-    if (tile_strategies[index].compose == NULL) {
-        icetRaiseError(ICET_INVALID_ENUM,
-                       "Strategy %s is not implemented yet.",
-                       tile_strategies[index].name);
-        return icetImageNull();
-    }
     return tile_strategies[index].compose();
+}
+
+/* ---- Layered images ---------------------------------------------------- */
+
+/* Every strategy composites layered images: the single-image strategies
+ * move, cut and combine images only through common.c, which handles both
+ * kinds, the multi-tile ones through common.c and tile_exchange.c, which
+ * size layered buffers and receives from the images themselves.  A
+ * strategy added to a table must be checked with layered images
+ * (doc/layered.md) before these answer for it. */
+IceTBoolean
+icetStrategySupportsLayeredImages(IceTEnum strategy)
+{
+    if (find_tile_strategy(strategy) < 0) {
+        icetRaiseError(ICET_INVALID_ENUM, "Invalid strategy 0x%X.",
+                       (unsigned)strategy);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
+IceTBoolean
+icetSingleImageStrategySupportsLayeredImages(IceTEnum strategy)
+{
+    if (find_single_image_strategy(strategy) < 0) {
+        icetRaiseError(ICET_INVALID_ENUM,
+                       "Invalid single image strategy 0x%X.",
+                       (unsigned)strategy);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
 }

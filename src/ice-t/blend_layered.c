@@ -1,8 +1,8 @@
-/* decompress_layered.c - the final blend of layered compositing: each
+/* blend_layered.c - the final blend of layered compositing: each
  * pixel's merged fragments, back to front, over the background.
  *
- * This is the only place layered colours are combined, and it is built
- * with -ffp-contract=off (CMakeLists.txt): one code path, no fused
+ * This is the only place layered colours are combined, and the core is
+ * built with -ffp-contract=off (CMakeLists.txt): one code path, no fused
  * multiply-add on some machines and not on others, so every strategy and
  * rank count gives the same bits.  Arithmetic is float; UBYTE fragments
  * are widened (v/255) and the result rounded to nearest once, so the
