@@ -95,7 +95,8 @@ double ref_max_depth_diff(const ref_image *a, const ref_image *b);
 /* Bound of icetSparseImageBufferSizeType for a record of this size. */
 long long ref_sparse_bound(size_t record_bytes, long long num_pixels);
 
-/* Encodes raw library arrays exactly as icetCompressImage does (§10).
+/* Encodes raw library arrays exactly as icetCompressImage does (sparse
+ * image format of IceTDevImage.h).
  * Z_BUFFER: active iff depth < 1, record = colour + depth, header depth
  * format = depth_format.  BLEND: active iff alpha != 0 (RGBA formats
  * only), record = colour only, header depth format = NONE.  Field 5 of the
@@ -129,12 +130,13 @@ void ref_sparse_free(ref_sparse *s);
 void ref_sparse_to_image(const ref_sparse *s, const double bg[4],
                          ref_image *img);
 
-/* Encodes a layered fragment buffer as the sparse layered stream of §11.2
- * (BLEND rules): colour of (pixel p, layer l) at element p*num_layers + l,
- * depth likewise; a pixel's fragments are copied up to its first empty one
- * (alpha 0); a pixel is active iff it has at least one.  Counts are
- * IceTLayerCount, native endian, unaligned.  Returns bytes or 0 (buffer too
- * small, bad format, or a count that does not fit IceTLayerCount). */
+/* Encodes a layered fragment buffer as the sparse layered stream of
+ * IceTDevImage.h (BLEND rules): colour of (pixel p, layer l) at element
+ * p*num_layers + l, depth likewise; a pixel's fragments are copied up to
+ * its first empty one (alpha 0); a pixel is active iff it has at least
+ * one.  Counts are IceTLayerCount, native endian, unaligned.  Returns
+ * bytes or 0 (buffer too small, bad format, or a count that does not fit
+ * IceTLayerCount). */
 size_t ref_encode_sparse_layered(IceTEnum color_format, int width,
                                  int height, int num_layers, int max_pixels,
                                  const void *color, const float *depth,
@@ -153,10 +155,10 @@ typedef struct {
     float *depth;            /* num_fragments */
 } ref_sparse_layered;
 
-/* Parses a §11.2 stream strictly (magic 0x004D6001, depth FLOAT, runs
- * covering width*height pixels, a run's fragment total equal to the sum of
- * its counts whenever it has active pixels, bytes used == field 6 <=
- * buf_size).  Returns 1 and fills `out` (free with
+/* Parses a sparse layered stream strictly (magic 0x004D6001, depth FLOAT,
+ * runs covering width*height pixels, a run's fragment total equal to the
+ * sum of its counts whenever it has active pixels, bytes used == field 6
+ * <= buf_size).  Returns 1 and fills `out` (free with
  * ref_sparse_layered_free), or 0 and a reason. */
 int ref_decode_sparse_layered(const void *buf, size_t buf_size,
                               ref_sparse_layered *out, const char **why);

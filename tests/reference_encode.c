@@ -1,6 +1,6 @@
-/* reference_encode.c - the sparse byte formats of semantics.md §10 (classic
- * active-pixel runs) and §11.2 (layered runs), encoded and decoded plainly
- * from raw library-format arrays. */
+/* reference_encode.c - the sparse byte formats described in
+ * src/include/IceTDevImage.h (classic active-pixel runs and layered runs),
+ * encoded and decoded plainly from raw library-format arrays. */
 
 #include "reference.h"
 

@@ -2,7 +2,7 @@
 /* t_body_layered.c - the sparse bodies are ready for layered images: this
  * test instantiates compress_body.h, split_body.h and cc_composite_body.h
  * with layered definitions only (no edit of a body) and checks the bytes
- * of the layered sparse format (semantics.md section 11.2):
+ * of the layered sparse format (as in src/include/IceTDevImage.h):
  *
  *   run      := u32 inactive_pixels, u32 active_pixels, u32 active_fragments,
  *               active_pixels * (IceTLayerCount n, n * fragment)

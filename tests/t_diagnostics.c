@@ -1,7 +1,7 @@
 /* ranks: 1 2 */
 /* t_diagnostics.c - which code icetGetError reports, and what is printed.
  *
- * Expected behaviour (semantics.md 1): one process-global stored code; a
+ * Expected behaviour (IceT 2.2's): one process-global stored code; a
  * new diagnostic replaces it only when nothing is stored or when its level
  * number is lower (errors 1 < warnings 3 < debug 7); icetGetError returns
  * and clears it.  Lines are "ICET,<rank>:WARNING: msg" with ALL_NODES,

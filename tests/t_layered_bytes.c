@@ -1,6 +1,6 @@
 /* ranks: 1 */
 /* t_layered_bytes.c - the library's layered formats byte for byte
- * (semantics.md section 11.2, values copied here): sizes of the layered
+ * (src/include/IceTDevImage.h; values worked out here): sizes of the layered
  * buffers, compression of caller fragment buffers (the 95-byte example,
  * empty-fragment rules, unread slots), copy/split of sparse layered
  * images, the merge of fragment lists with its tie rule (the same bytes

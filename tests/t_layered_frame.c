@@ -529,8 +529,9 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
 
 static void known_values(void)
 {
-    /* semantics.md 11.1: 4x1, rank 0 a red fragment at .1, rank 1 two
-     * green ones at .2 and .4, alpha .5 premultiplied, RGBA_FLOAT. */
+    /* Hand-worked: 4x1, rank 0 a red fragment at .1, rank 1 two green
+     * ones at .2 and .4, alpha .5 premultiplied, RGBA_FLOAT; back to front
+     * acc = c + (1 - a)*acc gives (0.5, 0.375, 0, 0.875). */
     const int rank = th_rank();
     float color[4*4*2];
     float depth[4*2];

@@ -31,8 +31,9 @@ static void check_blending(void)
     TH_CHECK(near4(f, 0.75, 0.0, 0.0, 0.75), "over in place: %g %g %g %g",
              f[0], f[1], f[2], f[3]);
 
-    /* semantics §11.1's verified case as three images: red (a .5) in
-     * front of two greens (a .5) gives (0.5, 0.375, 0, 0.875). */
+    /* A hand-worked blend (acc = c + (1 - a)*acc, back to front) as three
+     * images: red (a .5) in front of two greens (a .5) gives
+     * (0.5, 0.375, 0, 0.875). */
     for (i = 0; i < 3; i++) {
         ref_image_init(&imgs[i], 1, 1);
     }
@@ -152,7 +153,8 @@ static void check_conversion(void)
 
 static void check_fragments(void)
 {
-    /* the §11.1 case as one pixel's fragments, given out of order */
+    /* the red-over-two-greens case above as one pixel's fragments, given
+     * out of order */
     float col[3][4] = {{0, .5f, 0, .5f}, {.5f, 0, 0, .5f}, {0, .5f, 0, .5f}};
     float dep[3] = {0.4f, 0.1f, 0.2f};
     unsigned char u[2][4] = {{200, 0, 0, 255}, {10, 0, 0, 128}};

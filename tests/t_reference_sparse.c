@@ -1,7 +1,8 @@
 /* ranks: 1 */
 /* t_reference_sparse.c - the reference encoders/decoder and the random
- * image generator against hand-built byte streams (semantics.md §10 and
- * §11.2 examples among them). */
+ * image generator against hand-built byte streams (the 68-byte classic
+ * example of src/include/IceTDevImage.h and a 95-byte layered one among
+ * them). */
 
 #include "harness.h"
 #include "reference.h"
@@ -47,7 +48,7 @@ static void check_classic_examples(void)
         col[i][2] = (unsigned char)(10 * i + 3);
         col[i][3] = (unsigned char)(10 * i + 4);
     }
-    th_config("reference encoder: §10 example, Z ubyte+depth, 68 bytes");
+    th_config("reference encoder: 68-byte example, Z ubyte+depth");
     s_header(&e, 0x004D6000, 0xC001, 0xD001, 5, 1, 5, 68);
     s_u32(&e, 1); s_u32(&e, 2);
     s_bytes(&e, col[1], 4); s_f(&e, 0.5f);
@@ -246,7 +247,7 @@ static void check_layered(void)
             }
         }
     }
-    th_config("reference layered encoder: §11.2 example (95 bytes with "
+    th_config("reference layered encoder: 4-pixel example (95 bytes with "
               "1-byte counts)");
     s_header(&e, 0x004D6001, 0xC001, 0xD001, 4, 1, 4,
              (int)(92 + 3 * cnt));

@@ -1,10 +1,11 @@
 /* ranks: 1 */
-/* t_sparse_bytes.c - the active-pixel encoding byte for byte (semantics.md
- * section 10, written into the expected streams below by hand): the 68-byte
- * example, all-active, all-inactive and 0-pixel images, BLEND colour-only
- * records, sub-image and region compression (also from an image of
- * pointers), decompression round trips with background (and true
- * background) handling, and the rejection of corrupt runs. */
+/* t_sparse_bytes.c - the active-pixel encoding byte for byte (the format
+ * of src/include/IceTDevImage.h, written into the expected streams below by
+ * hand): that header's 68-byte example, all-active, all-inactive and
+ * 0-pixel images, BLEND colour-only records, sub-image and region
+ * compression (also from an image of pointers), decompression round trips
+ * with background (and true background) handling, and the rejection of
+ * corrupt runs. */
 
 #include "harness.h"
 #include "sparse_util.h"

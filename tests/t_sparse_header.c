@@ -1,8 +1,9 @@
 /* ranks: 1 */
 /* t_sparse_header.c - IceTSparseImage buffers without the encoders: the
- * size bound of semantics.md section 10 for every format/mode combination,
- * the 36 bytes of a cleared image byte by byte, getters, dimensions,
- * packaging and the validation done on receive.  Every expected value is
+ * size bound of icetSparseImageBufferSizeType (formula at struct
+ * bound_case) for every format/mode combination, the 36 bytes of a
+ * cleared image byte by byte, getters, dimensions, packaging and the
+ * validation done on receive.  Every expected value is
  * worked out by hand in the comments. */
 
 #include "harness.h"
@@ -301,8 +302,8 @@ static void dimensions_and_state(void)
     th_config_end();
 }
 
-/* The example of semantics.md section 10: Z_BUFFER, RGBA_UBYTE + depth,
- * 5 pixels with depths 1, .5, .25, 1, .75: runs (1,2)[2 records]
+/* The example of IceTDevImage.h's sparse format: Z_BUFFER, RGBA_UBYTE +
+ * depth, 5 pixels with depths 1, .5, .25, 1, .75: runs (1,2)[2 records]
  * (1,1)[1 record] = 28 + 8+16 + 8+8 = 68 bytes. */
 static void build_example(IceTInt *buf)
 {

@@ -1,11 +1,12 @@
 /* ranks: 1 */
 /* t_split_interlace.c - work on sparse images without decoding them:
  * copy-pixels equals compressing the same range, byte for byte, over many
- * ranges; split part sizes follow semantics.md section 10 (hand-worked
- * cases below) and the parts reassemble the image, in place too;
- * interlace + split + decompress at icetGetInterlaceOffset reproduces the
- * image (e = 13, 97); e < 2 is a plain copy; bad arguments raise
- * ICET_INVALID_VALUE. */
+ * ranges; split part sizes follow the rule of expected_sizes (each of p
+ * parts gets (n/e)*(e/p) pixels, the n % e left over go e/p at a time to
+ * the first parts; hand-worked cases below) and the parts reassemble the
+ * image, in place too; interlace + split + decompress at
+ * icetGetInterlaceOffset reproduces the image (e = 13, 97); e < 2 is a
+ * plain copy; bad arguments raise ICET_INVALID_VALUE. */
 
 #include "harness.h"
 #include "sparse_util.h"

@@ -1,8 +1,9 @@
 /* ranks: 1 2 */
-/* t_state.c - the state array: defaults of a new context (state.md),
- * icetGet* conversions and their errors, enable flags, format setters,
- * icetCopyState's exclusions, the environment-driven defaults and the
- * behaviour of state buffers as they grow. */
+/* t_state.c - the state array: defaults of a new context (IceT 2.2's, as
+ * src/ice-t/state_defaults.c sets them), icetGet* conversions and their
+ * errors, enable flags, format setters, icetCopyState's exclusions, the
+ * environment-driven defaults and the behaviour of state buffers as they
+ * grow. */
 
 #include "harness.h"
 

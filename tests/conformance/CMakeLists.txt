@@ -1,4 +1,4 @@
-# tests/conformance - the headers against IceT 2.2's contract.
+# tests/conformance - the headers against IceT 2.2's interface.
 #
 #   conformance          constants, typedefs, layouts, prototypes (compile
 #                        time, -Werror) and IceTConfig.h values (run time)

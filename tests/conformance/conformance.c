@@ -1,8 +1,8 @@
-/* conformance.c - checks that the headers keep IceT 2.2's contract: constant
+/* conformance.c - checks that the headers keep IceT 2.2's interface: constant
  * values, typedefs, struct layouts and prototypes (the generated
  * protos_*.c, one per header), plus the configured values of IceTConfig.h.
  *
- * The expected values are literals copied from the API facts; the build
+ * The expected values are literals of IceT 2.2's interface; the build
  * passes the configured ones (CONF_EXPECT_*).  Type mismatches fail to
  * compile (this test is built with -Werror); value mismatches are printed
  * and make the test fail.
