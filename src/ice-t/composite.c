@@ -807,9 +807,9 @@ icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
     bytes = (IceTInt64)fh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX]
           + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
     if (!icetSparseImageHeaderIsLayered(fh)) {
-        IceTInt64 classic = icetSparseBoundBytes(
-            icetSparseImageRecordBytes(fh),
-            (IceTInt64)fh[ICET_IMAGE_WIDTH_INDEX]*fh[ICET_IMAGE_HEIGHT_INDEX]);
+        IceTInt64 classic = icetSparseImageBound64(
+            (IceTInt64)fh[ICET_IMAGE_WIDTH_INDEX]*fh[ICET_IMAGE_HEIGHT_INDEX],
+            icetSparseImageRecordBytes(fh));
         if (classic > bytes) bytes = classic;
     }
     bytes = (bytes + 7) & ~(IceTInt64)7;

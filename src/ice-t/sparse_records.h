@@ -137,18 +137,6 @@ static inline IceTBoolean icetSparseImageUsable(const IceTSparseImage image,
     return ICET_TRUE;
 }
 
-/* Upper bound of the bytes a classic sparse image of n pixels with records
- * of rec bytes needs (same formula as icetSparseImageBufferSizeType), in 64
- * bits so that it cannot overflow. */
-static inline IceTInt64 icetSparseBoundBytes(IceTSizeType rec, IceTInt64 n)
-{
-    IceTInt64 bound = ICET_IMAGE_HEADER_BYTES + ICET_RUN_COUNTS_BYTES + n*rec;
-    if (rec < ICET_RUN_COUNTS_BYTES) {
-        bound += (ICET_RUN_COUNTS_BYTES - rec)*((n + 1)/2);
-    }
-    return bound;
-}
-
 /* Makes out ready to receive width x height pixels of the given formats:
  * checks that they fit in its buffer and writes the header (used size
  * left for the writer).  The buffer's capacity is known only through its
@@ -181,15 +169,15 @@ static inline IceTBoolean icetSparseImagePrepareOutput(IceTSparseImage out,
             (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]);
         IceTSizeType new_rec = icetSparseRecordBytes(color_format,
                                                      depth_format);
-        IceTInt64 capacity = icetSparseBoundBytes(old_rec, max_pixels);
-        if (icetSparseBoundBytes(new_rec, max_pixels) > capacity) {
+        IceTInt64 capacity = icetSparseImageBound64(max_pixels, old_rec);
+        if (icetSparseImageBound64(max_pixels, new_rec) > capacity) {
             /* Per pixel the bound grows by at most max(rec, 8) bytes. */
             IceTInt64 per_pixel = new_rec > ICET_RUN_COUNTS_BYTES
                                 ? new_rec : ICET_RUN_COUNTS_BYTES;
             IceTInt64 fit = (capacity - ICET_IMAGE_HEADER_BYTES
                              - 2*ICET_RUN_COUNTS_BYTES)/per_pixel;
             if (fit < 0) fit = 0;
-            while (fit > 0 && icetSparseBoundBytes(new_rec, fit) > capacity) {
+            while (fit > 0 && icetSparseImageBound64(fit, new_rec) > capacity) {
                 fit--;
             }
             if (num_pixels > fit) {

@@ -169,7 +169,7 @@ icetSparseImageCopyPixels(const IceTSparseImage in_image,
          * holds; the walk below writes canonical runs, which fit.) */
         if (icetSparseImageEqual(in_image, out_image)) return;
         if ((IceTInt64)in.used_bytes
-                > icetSparseBoundBytes(in.record_bytes, in.num_pixels)) {
+                > icetSparseImageBound64(in.num_pixels, in.record_bytes)) {
             icetSparseCorrupt(who);
             icetSparseImageMakeEmpty(out_image);
             return;
@@ -615,7 +615,7 @@ static IceTSizeType icetAllocBytes(const IceTSparseInput *in,
     IceTInt64 bytes = (IceTInt64)in->used_bytes
         + extra_runs*ICET_LAYERED_RUN_HEADER_BYTES;
     if (!in->layered) {
-        IceTInt64 classic = icetSparseBoundBytes(in->record_bytes, pixels);
+        IceTInt64 classic = icetSparseImageBound64(pixels, in->record_bytes);
         if (classic > bytes) bytes = classic;
     }
     bytes = (bytes + 7) & ~(IceTInt64)7;
