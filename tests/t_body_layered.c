@@ -1,6 +1,6 @@
 /* ranks: 1 */
 /* t_body_layered.c - the sparse bodies are ready for layered images: this
- * test instantiates compress_body.h, split_body.h and cc_composite_body.h
+ * test instantiates compress_body.h, sparse_walk_body.h and cc_composite_body.h
  * with layered definitions only (no edit of a body) and checks the bytes
  * of the layered sparse format (as in src/include/IceTDevImage.h):
  *
@@ -10,7 +10,8 @@
  *
  * Input layout: colour and depth of (pixel p, layer l) at element p*L + l;
  * a fragment is empty iff its alpha is 0 and a pixel's fragments count up
- * to the first empty one.  The library itself has no layered path yet. */
+ * to the first empty one.  The library's own layered instantiations are
+ * tested through its calls elsewhere (t_layered_*). */
 
 #include "harness.h"
 #include "sparse_util.h"
@@ -90,7 +91,7 @@ static void layered_skip(const IceTSparseCursor *c, IceTSizeType k,
     ((IceTInt64)(active)*COUNT_BYTES + (IceTInt64)(c)->frags_left*(c)->unit)
 #define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
     layered_skip((c), (k), &(bytes), &(frags))
-#include "split_body.h"
+#include "sparse_walk_body.h"
 
 /* ---- Layered sparse-with-sparse: merge fragment lists by depth ---------- */
 

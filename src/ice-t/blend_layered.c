@@ -469,10 +469,10 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
  * IceTLayerCount (nothing to cut) and empty pixels stay inactive. */
 
 #define ICETS_NAME(x) x##MergeIn
-#include "split_layered_hooks.h"
-#include "split_body.h"
+#include "sparse_walk_layered.h"
+#include "sparse_walk_body.h"
 #define ICETS_NAME(x) x##BlendOut
-#include "split_body.h"
+#include "sparse_walk_body.h"
 
 /* The next k records of c, where the other input has no pixel. */
 ICET_ALWAYS_INLINE void icetBlendCopyStretch(IceTSparseCursor *c,

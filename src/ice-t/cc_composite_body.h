@@ -4,7 +4,7 @@
  * Both inputs are walked run by run.  Where both are inactive the output is
  * inactive; where only one is active its records are copied a stretch per
  * memcpy; only where both are active is each pixel merged.  The output has
- * canonical runs (the writer of split_body.h).
+ * canonical runs (the writer of sparse_walk_body.h).
  *
  * Defines   static IceTByte *ICETCC_FUNCTION(IceTSparseCursor *front,
  *                   IceTSparseCursor *back, IceTSizeType num_pixels,
@@ -14,7 +14,7 @@
  *
  * Macros expected (all are #undef'd at the end of this file):
  *   ICETCC_FUNCTION       name of the function to define.
- *   ICETCC_SPLIT_NAME(x)  the ICETS_NAME of a split_body.h instantiation
+ *   ICETCC_SPLIT_NAME(x)  the ICETS_NAME of a sparse_walk_body.h instantiation
  *                         for the same record format (its cursor, writer
  *                         and record-taking functions are used).
  * and one of these two:
@@ -31,7 +31,7 @@
  *                         lets a hook keep its cursors in registers over a
  *                         stretch (default: the loop of ICETCC_MERGE).
  * Optional:
- *   ICETCC_WRITER_NAME(x) the ICETS_NAME of the split_body.h instantiation
+ *   ICETCC_WRITER_NAME(x) the ICETS_NAME of the sparse_walk_body.h instantiation
  *                         whose writer makes the output, when its records
  *                         are not the inputs' (default ICETCC_SPLIT_NAME).
  *   ICETCC_COPY(c, w, k)  puts the next k records of cursor c (all active,

@@ -18,7 +18,7 @@
 
 /* Cursors and writer for the sparse-with-sparse body. */
 #define ICETS_NAME(x) x##Classic
-#include "split_body.h"
+#include "sparse_walk_body.h"
 
 /* ---- Merges of one record into a full-image pixel ----------------------- */
 
@@ -199,8 +199,8 @@ typedef struct { IceTByte *out; } IceTClassicOut;
 #define ICETS_NAME(x) x##Layered
 /* The composite takes whole stretches only: k = the rest of a run, or it
  * walks (a stretch shorter than the run's rest). */
-#include "split_layered_hooks.h"
-#include "split_body.h"
+#include "sparse_walk_layered.h"
+#include "sparse_walk_body.h"
 
 /* The overflow facts live in the frame state (frame_state.h). */
 void icetLayeredResetOverflow(void)

@@ -30,7 +30,7 @@
 #define ICET_RUN_COUNTS_BYTES ((IceTSizeType)(2*sizeof(IceTRunLengthType)))
 
 /* A reader of the runs of a sparse image and a writer of canonical runs,
- * used by split_body.h and cc_composite_body.h (and their hooks).
+ * used by sparse_walk_body.h and cc_composite_body.h (and their hooks).
  *
  * inactive_left and active_left are not neighbours on purpose: the walks
  * test "both zero" right after storing one of them, and compilers turn

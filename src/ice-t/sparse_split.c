@@ -2,7 +2,7 @@
  * into parts for the strategies, and interlacing (reordering blocks so that
  * every later part holds a fair share of the active pixels).
  *
- * All of it works on the runs directly (split_body.h): no decoding, whole
+ * All of it works on the runs directly (sparse_walk_body.h): no decoding, whole
  * runs skipped by arithmetic, record stretches moved by memmove.
  */
 
@@ -13,11 +13,11 @@
 #include <IceTDevTiming.h>
 
 #define ICETS_NAME(x) x##Classic
-#include "split_body.h"
+#include "sparse_walk_body.h"
 
 #define ICETS_NAME(x) x##Layered
-#include "split_layered_hooks.h"
-#include "split_body.h"
+#include "sparse_walk_layered.h"
+#include "sparse_walk_body.h"
 
 /* ---- Helpers ------------------------------------------------------------ */
 

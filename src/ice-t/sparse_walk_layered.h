@@ -1,9 +1,9 @@
-/* split_layered_hooks.h - the hooks that specialize split_body.h for
+/* sparse_walk_layered.h - the hooks that specialize sparse_walk_body.h for
  * sparse layered images (layered_private.h): a run header carries the
  * run's fragment total, a record is its count then its fragments, and
  * whole stretches of records are skipped with the per-run totals.
  *
- * Include it after defining ICETS_NAME and before split_body.h, which
+ * Include it after defining ICETS_NAME and before sparse_walk_body.h, which
  * #undefs every hook; it has no include guard on purpose.
  */
 

@@ -1,5 +1,7 @@
-/* split_body.h - template body: moving pixel ranges between sparse images
- * without decoding them.  Used by copy-pixels, split and interlace.
+/* sparse_walk_body.h - template body: a cursor that reads the runs of a
+ * sparse image and a writer of canonical runs, and with them the moving of
+ * pixel ranges between sparse images without decoding: copy-pixels,
+ * split, interlace, and the walks of the compositing and blending bodies.
  *
  * A cursor reads the runs of an input; a writer appends pixels to an output
  * and always emits canonical runs (maximal inactive then active stretches,
@@ -54,7 +56,7 @@
  * hooks defined before this inclusion can use them. */
 
 #ifndef ICETS_NAME
-#error "split_body.h needs ICETS_NAME"
+#error "sparse_walk_body.h needs ICETS_NAME"
 #endif
 
 #ifndef ICETS_RUN_HEADER_BYTES
