@@ -292,12 +292,12 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
         inactive = icetLoadU32(pos);
         active = icetLoadU32(pos + 4);
         frags_left = (IceTSizeType)icetLoadU32(pos + 8);
-        if (inactive > (IceTUInt)(num_pixels - done)
-            || active > (IceTUInt)(num_pixels - done) - inactive
-            || (active > 0
-                && (IceTInt64)active*ICET_LAYER_COUNT_BYTES
-                     + (IceTInt64)(IceTUInt)frags_left*frag
-                   > (IceTInt64)(end - pos - ICET_LAYERED_RUN_HEADER_BYTES))) {
+        if (!icetRunFits(inactive, active, num_pixels - done,
+                         active == 0 ? 0
+                         : (IceTInt64)active*ICET_LAYER_COUNT_BYTES
+                           + (IceTInt64)(IceTUInt)frags_left*frag,
+                         (IceTInt64)(end - pos
+                                     - ICET_LAYERED_RUN_HEADER_BYTES))) {
             return NULL;
         }
         pos += ICET_LAYERED_RUN_HEADER_BYTES;

@@ -63,10 +63,10 @@ static IceTSizeType ICETP_FUNCTION(const IceTByte *runs,
         if (runs_end - pos < ICETP_RUN_HEADER_BYTES) break;
         inactive = icetLoadU32(pos);
         active = icetLoadU32(pos + 4);
-        if (inactive > (IceTUInt)(num_pixels - done)
-            || active > (IceTUInt)(num_pixels - done) - inactive
-            || ICETP_SECTION_BYTES(pos, active)
-                   > (IceTInt64)(runs_end - pos - ICETP_RUN_HEADER_BYTES)) {
+        if (!icetRunFits(inactive, active, num_pixels - done,
+                         ICETP_SECTION_BYTES(pos, active),
+                         (IceTInt64)(runs_end - pos
+                                     - ICETP_RUN_HEADER_BYTES))) {
             break;
         }
         pos += ICETP_RUN_HEADER_BYTES;

@@ -113,10 +113,10 @@ static IceTSizeType ICETD_FUNCTION(const IceTByte *runs,
         if (runs_end - pos < ICETD_RUN_HEADER_BYTES) break;
         inactive = icetLoadU32(pos);
         active = icetLoadU32(pos + 4);
-        if (inactive > (IceTUInt)(num_pixels - done)
-            || active > (IceTUInt)(num_pixels - done) - inactive
-            || ICETD_SECTION_BYTES(pos, active)
-                   > (IceTInt64)(runs_end - pos - ICETD_RUN_HEADER_BYTES)) {
+        if (!icetRunFits(inactive, active, num_pixels - done,
+                         ICETD_SECTION_BYTES(pos, active),
+                         (IceTInt64)(runs_end - pos
+                                     - ICETD_RUN_HEADER_BYTES))) {
             break;
         }
         pos += ICETD_RUN_HEADER_BYTES;

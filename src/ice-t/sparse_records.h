@@ -69,6 +69,20 @@ static inline void icetStoreU32(IceTByte *p, IceTUInt v)
     IceTRunLengthType w = (IceTRunLengthType)v;
     memcpy(p, &w, sizeof(w));
 }
+/* The check every walk makes of a run header before it trusts it: the
+ * run's inactive then active pixels fit the pixels_left of the image, and
+ * its records (section bytes) fit the room left after the header. */
+static inline IceTBoolean icetRunFits(IceTUInt inactive,
+                                      IceTUInt active,
+                                      IceTSizeType pixels_left,
+                                      IceTInt64 section,
+                                      IceTInt64 room)
+{
+    return inactive <= (IceTUInt)pixels_left
+        && active <= (IceTUInt)pixels_left - inactive
+        && section <= room;
+}
+
 static inline IceTFloat icetLoadF32(const IceTByte *p)
 {
     IceTFloat v;

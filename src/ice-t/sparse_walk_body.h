@@ -106,10 +106,9 @@ ICETS_STATIC_ IceTBoolean ICETS_NAME(LoadRun)(IceTSparseCursor *c)
     inactive = icetLoadU32(c->pos);
     active = icetLoadU32(c->pos + 4);
     ICETS_READ_RUN_EXTRA(c->pos + 8, c);
-    if (inactive > (IceTUInt)c->pixels_left
-        || active > (IceTUInt)c->pixels_left - inactive
-        || ICETS_SECTION_BYTES(c, active)
-               > (IceTInt64)(c->end - c->pos - ICETS_RUN_HEADER_BYTES)) {
+    if (!icetRunFits(inactive, active, c->pixels_left,
+                     ICETS_SECTION_BYTES(c, active),
+                     (IceTInt64)(c->end - c->pos - ICETS_RUN_HEADER_BYTES))) {
         return ICET_FALSE;
     }
     c->pos += ICETS_RUN_HEADER_BYTES;
