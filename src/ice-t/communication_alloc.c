@@ -43,6 +43,12 @@ void icetCommProbe(IceTEnum datatype, int src, int tag,
     status->tag = tag;
     status->count = -1;
     if (width == 0) return;
+    if (src < 0 || src >= icetCommSize() || tag < 0) {
+        icetRaiseError(ICET_INVALID_VALUE, "icetCommProbe: source %d, tag"
+                       " %d: name one rank and one tag (no wildcards).",
+                       src, tag);
+        return;
+    }
     if (probe == NULL) {
         icetRaiseError(ICET_INVALID_OPERATION, "icetCommProbe: this"
                        " communicator cannot probe.");

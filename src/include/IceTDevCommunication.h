@@ -221,13 +221,16 @@ ICET_EXPORT void *icetCommSendrecvSized(const void *sendbuf,
  * icetCommProbe blocks until a message from src with tag is ready and
  * reports src, tag and its element count in datatype units; it needs a
  * communicator that registered a probe (else ICET_INVALID_OPERATION and
- * count -1).  icetCommRecvAlloc receives a sized message (icetCommSendSized
+ * count -1).  src must be a rank and tag not negative: wildcards
+ * (MPI_ANY_SOURCE, MPI_ANY_TAG) raise ICET_INVALID_VALUE with count -1,
+ * since a sized message of one sender may travel as several pieces and a
+ * receive must take them all from that sender.  icetCommRecvAlloc receives a sized message (icetCommSendSized
  * or icetCommSendrecvAlloc on the other side) into state buffer
  * buf_pname, grown to fit; icetCommSendrecvAlloc sends sendcount elements
  * as a sized message and receives one like icetCommRecvAlloc.  Both
  * return NULL after an error. */
-void icetCommProbe(IceTEnum datatype, int src, int tag,
-                   IceTCommRecvInfo *status);
+ICET_EXPORT void icetCommProbe(IceTEnum datatype, int src, int tag,
+                               IceTCommRecvInfo *status);
 ICET_EXPORT void *icetCommRecvAlloc(IceTEnum buf_pname,
                                     IceTEnum datatype,
                                     int src,
