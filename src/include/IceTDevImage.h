@@ -335,7 +335,7 @@ ICET_EXPORT IceTImage icetLayeredImagePointerAssignBuffer(
                                                 IceTSizeType height,
                                                 IceTLayerCount num_layers,
                                                 const IceTVoid *color_buffer,
-                                                const IceTVoid *deoth_buffer);
+                                                const IceTVoid *depth_buffer);
 ICET_EXPORT IceTBoolean icetImageIsLayered(const IceTImage image);
 ICET_EXPORT void icetImageSwap(IceTImage *image1, IceTImage *image2);
 
