@@ -131,11 +131,35 @@ endif()
 set_target_properties(${ICET_LIBRARY_TARGETS} PROPERTIES
   INSTALL_RPATH "$ORIGIN")
 
-# ---- Tests ----------------------------------------------------------------
+# ---- Tests and the application ---------------------------------------------
 include(CTest)
+set(icet_build_tests OFF)
 if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
+  set(icet_build_tests ON)
+endif()
+
+# The application (apps/): the main job (apps/mainjob, a picture from 4
+# ranks) and the benchmarks (tests/bench); they need MPI and libpng.  Not
+# part of IceT as a subproject of another project.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(icet_top_level ON)
+else()
+  set(icet_top_level OFF)
+endif()
+option(ICET_BUILD_MAINJOB "Build the main job (apps/mainjob)" ${icet_top_level})
+
+# The main job's scene (apps/scene): a static library, icetScene, that the
+# main job, the scene tests (tests/t_scene*.c) and layered_timing link.
+# Added first, so tests/ sees whether it could be built (it needs OpenEXR,
+# libpng and threads).  Never installed.
+if(ICET_USE_MPI AND (icet_build_tests OR ICET_BUILD_MAINJOB))
+  add_subdirectory(apps/scene)
+endif()
+
+if(icet_build_tests)
   # The tests' mpiexec flags (ICET_TEST_MPIEXEC_PREFLAGS, kept apart from
-  # the user's MPIEXEC_PREFLAGS) and icet_test_mpiexec() for every test.
+  # the user's MPIEXEC_PREFLAGS) and icet_test_mpiexec() for every test,
+  # the main job's included.
   include(IceTTestCommand)
   add_subdirectory(tests)
   add_subdirectory(tests/conformance)
@@ -146,16 +170,8 @@ if(BUILD_TESTING AND ICET_BUILD_TESTING AND ICET_USE_MPI)
   endif()
 endif()
 
-# The main job (a picture from 4 ranks); needs MPI and libpng.  Not part of
-# IceT as a subproject of another project.
-if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
-  set(icet_top_level ON)
-else()
-  set(icet_top_level OFF)
-endif()
-option(ICET_BUILD_MAINJOB "Build the main job (tests/mainjob)" ${icet_top_level})
 if(ICET_USE_MPI AND ICET_BUILD_MAINJOB)
-  add_subdirectory(tests/mainjob)
+  add_subdirectory(apps/mainjob)
   add_subdirectory(tests/bench)
 endif()
 

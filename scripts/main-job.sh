@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # main-job.sh - installs what a fresh Debian machine lacks, builds the
-# library and the main job, and runs the main job on 4 ranks
+# library and the main job (apps/mainjob), and runs the main job on 4 ranks
 # (doc/mainjob.md).  The pictures, the deep EXRs and report.json land in
 # ./out (or $ICET_OUTPUT_DIR); the report table goes to stdout.
 #

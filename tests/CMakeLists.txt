@@ -15,8 +15,9 @@ file(GLOB TH_TEST_SOURCES CONFIGURE_DEPENDS
 file(GLOB TH_ALL_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 
-# The main job's scene library (tests/scene); its tests need it.
-add_subdirectory(scene)
+# The scene tests (t_scene*.c) need the main job's scene library, icetScene
+# (apps/scene), which the top-level CMakeLists.txt adds before this
+# directory when OpenEXR, libpng and threads are there.
 if(NOT TARGET icetScene)
   list(FILTER TH_TEST_SOURCES EXCLUDE REGEX "/t_scene[^/]*\\.c$")
   list(FILTER TH_ALL_SOURCES EXCLUDE REGEX "/t_scene[^/]*\\.c$")
@@ -49,6 +50,8 @@ target_include_directories(icetTests PRIVATE
 target_compile_options(icetTests PRIVATE ${ICET_WARNING_FLAGS})
 target_link_libraries(icetTests PRIVATE IceTMPI IceTCore MPI::MPI_C m)
 if(TARGET icetScene)
+  # The scene tests include "scene/raycast.h" and the like.
+  target_include_directories(icetTests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
   target_link_libraries(icetTests PRIVATE icetScene)
 endif()
 

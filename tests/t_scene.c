@@ -1,5 +1,5 @@
 /* ranks: 1 */
-/* t_scene.c - the main job's scene (tests/scene): volume determinism,
+/* t_scene.c - the main job's scene (apps/scene): volume determinism,
  * non-convex decompositions, camera mapping, layered image invariants, and
  * the central property: every rank's fragments merged by depth equal the
  * single-rank ground truth to float rounding, while per-rank pre-blended

@@ -1,5 +1,5 @@
 /* ranks: 1 */
-/* t_scene_exr.c - OpenEXR files of the scene (tests/scene/exr_io): a deep
+/* t_scene_exr.c - OpenEXR files of the scene (apps/scene/exr_io): a deep
  * scanline round trip through the C API returns every fragment bit for bit
  * (including a rendered layered image), a flat scanline round trip returns
  * every pixel, and bad files are refused. */

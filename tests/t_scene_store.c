@@ -1,5 +1,5 @@
 /* ranks: 1 */
-/* t_scene_store.c - stored renders (tests/scene/store.h): a rendered
+/* t_scene_store.c - stored renders (apps/scene/store.h): a rendered
  * layered image comes back bit for bit with its key, an empty one keeps its
  * size, and a wrong key, a cut file, trailing bytes or a foreign file are
  * refused with the documented codes. */

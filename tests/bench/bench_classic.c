@@ -21,7 +21,7 @@
 
 #define _POSIX_C_SOURCE 200809L
 
-#include "../strategy_names.h"
+#include "strategy_names.h"
 
 #include <IceT.h>
 #include <IceTMPI.h>

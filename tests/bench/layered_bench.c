@@ -4,7 +4,7 @@
  *
  *   mpiexec -n 2 layered_bench [-w 1920] [-h 1080] [-layers 1] [-frames 10]
  *                              [-si radixk|bswap|tree|radixkr|folding|auto]
- *                              (or any name of tests/strategy_names.h)
+ *                              (or any name of apps/strategy_names.h)
  *
  * Every pixel of every rank is active (the dearest case for both): the
  * classic image has one fragment of alpha 1/2 per pixel, the layered one
@@ -14,7 +14,7 @@
  * median of each phase's slowest rank).
  */
 
-#include "../strategy_names.h"
+#include "strategy_names.h"
 
 #include <IceT.h>
 #include <IceTMPI.h>

@@ -3,7 +3,7 @@
 #ifndef TIMING_OPTIONS_H
 #define TIMING_OPTIONS_H
 
-#include "../strategy_names.h"
+#include "strategy_names.h"
 
 #include <IceT.h>
 

@@ -1,5 +1,5 @@
 /* timing_scene.h - what layered_timing needs from the scene beyond
- * tests/scene: a block grid per (ranks, blocks per rank), layered images
+ * apps/scene: a block grid per (ranks, blocks per rank), layered images
  * padded with empty layers or converted to bytes, a narrowed transfer
  * function, fragment counts.  No IceT here. */
 #ifndef TIMING_SCENE_H

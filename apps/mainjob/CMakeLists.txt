@@ -1,15 +1,11 @@
-# tests/mainjob - the project's main job (doc/mainjob.md):
+# apps/mainjob - the project's main job (doc/mainjob.md):
 # `scripts/main-job.sh` builds the target `mainjob` and runs it on 4 ranks.
-# Every rank ray-casts its non-convex share of a volume (tests/scene) into
+# Every rank ray-casts its non-convex share of a volume (apps/scene) into
 # a layered image; IceT composites it layered and classic; rank 0 compares
 # both with a single-rank ground truth and writes EXR/PNG pictures and a
 # report.
 
-# The scene library comes from tests/CMakeLists.txt; without the tests,
-# build it here.
-if(NOT TARGET icetScene)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/scene ${CMAKE_CURRENT_BINARY_DIR}/scene)
-endif()
+# The scene library (apps/scene) is added by the top-level CMakeLists.txt.
 if(NOT TARGET icetScene)
   message(WARNING "The main job (target mainjob) is not built: it needs the scene library"
                   " (OpenEXR, libpng, threads).")

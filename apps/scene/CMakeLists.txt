@@ -1,8 +1,10 @@
-# tests/scene - the main job's scene: procedural volume, non-convex block
+# apps/scene - the main job's scene: procedural volume, non-convex block
 # decomposition, layered CPU ray caster, EXR and PNG output.  A static
 # library (icetScene) independent of IceT, and a demo that composites with
-# plain MPI.  Needs OpenEXR (found with pkg-config), libpng and pthreads;
-# without them the library and its tests are left out.
+# plain MPI.  The top-level CMakeLists.txt adds this directory before tests/
+# and apps/mainjob, which link icetScene.  Needs OpenEXR (found with
+# pkg-config), libpng and pthreads; without them the library, its tests,
+# the main job and layered_timing are left out.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(SCENE_OPENEXR QUIET IMPORTED_TARGET OpenEXR)

@@ -1,8 +1,8 @@
 /* strategy_names.h - the command-line names of IceT's strategies and
- * single-image strategies, shared by the test and benchmark programs
- * (tests/bench, tests/mainjob). */
-#ifndef ICET_TEST_STRATEGY_NAMES_H
-#define ICET_TEST_STRATEGY_NAMES_H
+ * single-image strategies, shared by the main job (apps/mainjob) and the
+ * benchmark programs (tests/bench). */
+#ifndef ICET_APPS_STRATEGY_NAMES_H
+#define ICET_APPS_STRATEGY_NAMES_H
 
 #include <IceT.h>
 
@@ -61,4 +61,4 @@ static inline const char *named_enum_name(const named_enum *table,
     return "?";
 }
 
-#endif /* ICET_TEST_STRATEGY_NAMES_H */
+#endif /* ICET_APPS_STRATEGY_NAMES_H */

@@ -1,7 +1,7 @@
 /* mainjob.c - the project's main job (doc/mainjob.md).
  *
  * A Rayleigh-Taylor-like volume cut into blocks dealt to the ranks so that
- * every rank's domain is non-convex (tests/scene).  Per frame along an
+ * every rank's domain is non-convex (apps/scene).  Per frame along an
  * orbit, every rank ray-casts its blocks into a layered image (one
  * fragment per block a ray crosses) and the frame is composited twice:
  *
