@@ -119,6 +119,16 @@ static int check_config_h(void)
     failures += check_string("ICET_GL3_EXPORT", CONF_STR(ICET_GL3_EXPORT), "");
     failures += check_string("ICET_MPI_EXPORT", CONF_STR(ICET_MPI_EXPORT), "");
 #endif
+    /* An addition (not IceT 2.2's): the layered extension's version, a
+     * number the preprocessor can compare, made of its two parts. */
+#if !defined(ICET_LAYERED_VERSION) || ICET_LAYERED_VERSION < 100
+    printf("MISMATCH: ICET_LAYERED_VERSION missing or below 100\n");
+    ++failures;
+#else
+    failures += conf_check_int("ICET_LAYERED_VERSION", ICET_LAYERED_VERSION,
+                               ICET_LAYERED_VERSION_MAJOR * 100
+                               + ICET_LAYERED_VERSION_MINOR);
+#endif
     return failures;
 }
 

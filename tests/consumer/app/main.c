@@ -25,9 +25,18 @@ int main(int argc, char **argv)
     icetGetIntegerv(ICET_RANK, &icet_rank);
     ok = context != NULL && icet_size == mpi_size && icet_rank == mpi_rank
          && icetGetError() == ICET_NO_ERROR;
+#ifdef ICET_LAYERED_VERSION
+    /* How an application tests for the layered extension. */
+    printf("consumer: rank %d: ICET_NUM_PROCESSES %d, ICET_RANK %d"
+           " (IceT %s, layered %d.%d): %s\n",
+           mpi_rank, (int)icet_size, (int)icet_rank, ICET_VERSION,
+           ICET_LAYERED_VERSION_MAJOR, ICET_LAYERED_VERSION_MINOR,
+           ok ? "ok" : "WRONG");
+#else
     printf("consumer: rank %d: ICET_NUM_PROCESSES %d, ICET_RANK %d (IceT %s): %s\n",
            mpi_rank, (int)icet_size, (int)icet_rank, ICET_VERSION,
            ok ? "ok" : "WRONG");
+#endif
     icetDestroyContext(context);
 
     MPI_Finalize();
