@@ -3,8 +3,10 @@
 # the main job need; does nothing when they are all there already.
 set -euo pipefail
 
-packages=(cmake gcc clang make libopenmpi-dev openmpi-bin libopenexr-dev
-          openexr libpng-dev gnuplot-nox)
+# Open MPI is the default MPI; MPICH is for the test command's third build
+# (Debian's alternatives keep Open MPI the default with both installed).
+packages=(cmake gcc clang make libopenmpi-dev openmpi-bin mpich libmpich-dev
+          libopenexr-dev openexr libpng-dev gnuplot-nox)
 
 missing=()
 for p in "${packages[@]}"; do
