@@ -102,3 +102,24 @@ add_test(NAME harness_detects_failures
     -P ${CMAKE_CURRENT_SOURCE_DIR}/harness_failcheck.cmake)
 set_tests_properties(harness_detects_failures PROPERTIES
   TIMEOUT ${ICET_TEST_TIMEOUT} PROCESSORS 2 LABELS "np2")
+
+# patches/layered.patch is what scripts/make-patch.sh makes, applies to
+# BASE's tree and gives the library of patches/HEAD (patches/README.md).
+# Only in a git checkout with git and bash; a clone without the two
+# commits reports the test as skipped.
+find_package(Git QUIET)
+find_program(TH_BASH_EXECUTABLE bash)
+mark_as_advanced(TH_BASH_EXECUTABLE)
+if(GIT_FOUND AND TH_BASH_EXECUTABLE AND EXISTS ${PROJECT_SOURCE_DIR}/.git
+   AND EXISTS ${PROJECT_SOURCE_DIR}/patches/HEAD)
+  add_test(NAME patches.layered
+    COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE}
+      -DBASH=${TH_BASH_EXECUTABLE} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/patches
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_patch.cmake)
+  set_tests_properties(patches.layered PROPERTIES
+    SKIP_REGULAR_EXPRESSION "patches.layered: skipped"
+    LABELS "patches" TIMEOUT 120)
+else()
+  message(STATUS "patches.layered not added: it needs git, bash and a git checkout")
+endif()
