@@ -33,7 +33,7 @@ cache() { sed -n "s/^$2:[A-Z]*=//p" "$1/CMakeCache.txt"; }
 first=$1
 mpiexec=$(cache "$first" MPIEXEC_EXECUTABLE)
 numproc_flag=$(cache "$first" MPIEXEC_NUMPROC_FLAG)
-read -r -a preflags <<< "$(cache "$first" MPIEXEC_PREFLAGS | tr ';' ' ')"
+read -r -a preflags <<< "$(cache "$first" MPIEXEC_PREFLAGS | tr ';' ' ') $(cache "$first" ICET_TEST_MPIEXEC_PREFLAGS | tr ';' ' ')"
 launch() { "$mpiexec" "${numproc_flag:--n}" 2 "${preflags[@]}" "$@"; }
 
 results=$(mktemp)

@@ -23,7 +23,7 @@ cmake --build "$build" -j "$jobs" --target bench_classic > /dev/null
 cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 mpiexec=$(cache MPIEXEC_EXECUTABLE)
 numproc_flag=$(cache MPIEXEC_NUMPROC_FLAG)
-read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ')"
+read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ') $(cache ICET_TEST_MPIEXEC_PREFLAGS | tr ';' ' ')"
 cores=$(nproc 2>/dev/null || echo 1)
 
 run() { "$mpiexec" "${numproc_flag:--n}" "$1" "${preflags[@]}" "$build/bin/bench_classic" "${@:2}"; }

@@ -113,7 +113,7 @@ out=$(cd "$out" && pwd)
 cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 mpiexec=$(cache MPIEXEC_EXECUTABLE)
 numproc_flag=$(cache MPIEXEC_NUMPROC_FLAG)
-read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ')"
+read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ') $(cache ICET_TEST_MPIEXEC_PREFLAGS | tr ';' ' ')"
 cores=$(nproc 2>/dev/null || echo 1)
 load() { cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?'; }
 

@@ -22,7 +22,7 @@ cmake --build "$build" -j "$jobs" --target mainjob
 cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 mpiexec=$(cache MPIEXEC_EXECUTABLE)
 numproc_flag=$(cache MPIEXEC_NUMPROC_FLAG)
-read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ')"
+read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ') $(cache ICET_TEST_MPIEXEC_PREFLAGS | tr ';' ' ')"
 
 "$mpiexec" "${numproc_flag:--n}" 4 "${preflags[@]}" "$build/bin/mainjob" -o "$out" "$@"
 echo "main-job.sh: the pictures are in $out" \
