@@ -61,15 +61,29 @@ foreach(file ${WORK_DIR}/IceTConfig.cmake ${WORK_DIR}/install/IceTConfig.cmake)
   endforeach()
 endforeach()
 
-# The tests keep their flags: with Open MPI every harness test starts with
-# them (tests/CTestTestfile.cmake holds the commands).
+# The tests keep their flags: with Open MPI every harness test that runs
+# mpiexec starts with them (tests/CTestTestfile.cmake holds the commands;
+# a test without MPI, such as patches.layered, needs none).
 file(STRINGS ${WORK_DIR}/CMakeCache.txt is_openmpi
   REGEX "^ICET_TEST_MPIEXEC_IS_OPENMPI:INTERNAL=1$")
 file(STRINGS ${WORK_DIR}/CMakeCache.txt cached
   REGEX "^ICET_TEST_MPIEXEC_PREFLAGS:")
+file(STRINGS ${WORK_DIR}/CMakeCache.txt mpiexec
+  REGEX "^MPIEXEC_EXECUTABLE:[A-Z]*=")
+string(REGEX REPLACE "^[^=]*=" "" mpiexec "${mpiexec}")
+if(NOT mpiexec)
+  message(FATAL_ERROR "FAILED: the fresh build found no MPIEXEC_EXECUTABLE")
+endif()
 file(READ ${WORK_DIR}/tests/CTestTestfile.cmake tests_text)
 string(REPLACE ";" " " tests_text "${tests_text}")   # one list item per test
-string(REGEX MATCHALL "add_test\\([^\n]*" commands "${tests_text}")
+string(REGEX MATCHALL "add_test\\([^\n]*" all_commands "${tests_text}")
+set(commands)
+foreach(cmd IN LISTS all_commands)
+  string(FIND "${cmd}" "${mpiexec}" pos)
+  if(NOT pos EQUAL -1)
+    list(APPEND commands "${cmd}")
+  endif()
+endforeach()
 list(LENGTH commands num_tests)
 if(num_tests EQUAL 0)
   message(FATAL_ERROR "FAILED: the fresh build has no harness tests")
