@@ -495,7 +495,7 @@ int main(int argc, char **argv)
             const mode_def *m = &modes[o.modes[mi]];
             const si_def *sd = &si_table[o.si[si]];
             result r;
-            double sorted[64], n = o.frames;
+            double sorted[64], n = o.frames, median;
             int fr = o.frames < 64 ? o.frames : 64;
             /* A context per configuration: its buffers go with it, so the
              * process holds one configuration's buffers at a time. */
@@ -514,6 +514,7 @@ int main(int argc, char **argv)
             }
             memcpy(sorted, r.total, sizeof(double) * (size_t)fr);
             qsort(sorted, (size_t)fr, sizeof(double), cmp_double);
+            median = fr % 2 ? sorted[fr / 2] : 0.5 * (sorted[fr / 2 - 1] + sorted[fr / 2]);
             if (r.failed || r.icet_errors) status = 1;
             if (!o.quiet) {
                 char chk[64];
@@ -524,7 +525,7 @@ int main(int argc, char **argv)
                               r.failed || r.icet_errors ? "FAIL" : "ok",
                               r.checked - r.failed, r.checked, r.max_err);
                 printf("%-6d %-8s %-8s %10.3f %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %12.2f %11.3f %6.0f %s\n",
-                       size, m->name, sd->name, 1e3 * sorted[fr / 2], 1e3 * sorted[0],
+                       size, m->name, sd->name, 1e3 * median, 1e3 * sorted[0],
                        1e3 * r.phase_sum[T_COMPRESS] / n, 1e3 * r.phase_sum[T_INTERLACE] / n,
                        1e3 * r.phase_sum[T_BLEND] / n, 1e3 * r.phase_sum[T_MERGE] / n,
                        1e3 * r.phase_sum[T_COLLECT] / n, r.bytes_sum / n / 1e6,
@@ -537,7 +538,7 @@ int main(int argc, char **argv)
                         o.label, size, o.rpn, m->name, sd->name, o.wl.width, o.wl.height,
                         o.wl.vol, o.wl.blocks_per_rank, scene.grid[0], scene.grid[1],
                         scene.grid[2], stats_sum[0], stats_max[0], stats_max[1], area_max,
-                        stats_max[2], o.frames, 1e3 * sorted[fr / 2], 1e3 * sorted[0],
+                        stats_max[2], o.frames, 1e3 * median, 1e3 * sorted[0],
                         1e3 * sorted[fr - 1], 1e3 * r.phase_sum[T_COMPRESS] / n,
                         1e3 * r.phase_sum[T_INTERLACE] / n, 1e3 * r.phase_sum[T_BLEND] / n,
                         1e3 * r.phase_sum[T_MERGE] / n, 1e3 * r.phase_sum[T_COLLECT] / n,
