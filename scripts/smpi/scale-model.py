@@ -7,8 +7,8 @@ the plot), and prints the tables.
 
 The model, per compositing mode, over the three single-image strategies:
 
-    T(P) = T_net(P) + T_comp(P) + o (P - 1)
-    T_net(P)  = a_n + b_n B(P) + c_n R(P)    fitted (least squares) to the
+    T(P) = T_net(P) + T_comp(P)
+    T_net(P)  = a_n + o (P - 1) + c_n R(P)   fitted (least squares) to the
                 network-only runs (label cluster-comm: computation not
                 simulated, so only the modelled network's time is left;
                 deterministic)
@@ -19,9 +19,11 @@ The model, per compositing mode, over the three single-image strategies:
         network time of its rounds, and the merge work on what arrives;
   R(P)  rounds: radix-k ceil(log_8 P) (k = 8, ICET_MAGIC_K), binary swap
         and tree log2 P;
-  o     the display rank's cost per collected piece (a receive and the
-        decode of a piece): 2 us, an assumption (P <= 256 cannot separate
-        it from the constants);
+  o     per rank: the display rank takes the P - 1 pieces one after the
+        other (radix-k, binary swap; tree has no collect: 0) (and the per-round traffic crosses more switches as P grows);
+        the network-only runs' time grows with P although B falls, so the
+        bytes term of the network part is this one (a bytes term fitted
+        with a negative coefficient);
   a_c   what does not shrink with P: the encoding of the rank's valid
         viewport (its blocks' bounding rectangle, about the volume's whole
         footprint whatever P, since its blocks are scattered).
@@ -58,6 +60,12 @@ def rounds(strategy, p):
             r += 1
         return r
     return math.ceil(math.log2(p))
+
+
+def pieces(strategy, p):
+    """Pieces the display rank collects one by one: P - 1 after radix-k and
+    binary swap; none after tree, whose root already holds the image."""
+    return 0.0 if strategy == "tree" else p - 1.0
 
 
 def lstsq(rows, ys):
@@ -192,7 +200,9 @@ def main():
             rows.append([r["ranks"], r["mode"], r["strategy"], fmt(float(c["time_ms"]), 3),
                          fmt(fastest(r), 2), f"{100 * float(c['time_ms']) / fastest(r):.0f}%"])
         table(["P", "mode", "strategy", "network only ms", "full ms", "network share"], rows)
-        md.append("Network-only time fitted per mode: T = a + b B(P) + c R(P) (B: busiest rank's MB)")
+        md.append("Network-only time fitted per mode on the busiest rank's bytes instead, "
+                  "T = a + b B(P) + c R(P): b comes out negative (the time grows while B falls), "
+                  "so the model below uses P - 1 instead:")
         md.append("")
         prow = []
         for mode in ("classic", "layered"):
@@ -217,7 +227,8 @@ def main():
     # what the full runs add, with non-negative coefficients.
     model_rows = []
     if sim and comm:
-        md.append("#### Cost model: T(P) = T_net(P) + T_comp(P) + o (P-1)")
+        md.append("#### Cost model: T(P) = T_net(P) + T_comp(P), T_net = a + o (P-1) + c R(P), "
+                  "T_comp = a_c + g B(P)")
         md.append("")
         fit_rows, proj_rows, par_rows = [], [], []
         for mode in ("classic", "layered"):
@@ -226,7 +237,7 @@ def main():
                   and (r["ranks"], r["mode"], r["strategy"]) in comm]
             if len(cp) < 3 or len(fp) < 2:
                 continue
-            X = [[1.0, float(c["bytes_sent_max_rank"]) / 1e6, rounds(c["strategy"], int(c["ranks"]))]
+            X = [[1.0, pieces(c["strategy"], int(c["ranks"])), rounds(c["strategy"], int(c["ranks"]))]
                  for c in cp]
             net = lstsq(X, [float(c["time_ms"]) for c in cp])
             if net is None:
@@ -234,12 +245,12 @@ def main():
             an, bn, cn = net
 
             def t_net(bmb, s, p):
-                return an + bn * bmb + cn * rounds(s, p)
+                return an + bn * pieces(s, p) + cn * rounds(s, p)
             # Computation: what the full run adds over its own network time,
             # a_c + g * B (ms, MB), least squares clipped at zero.
             Xc = [[1.0, float(r["bytes_sent_max_rank"]) / 1e6] for r in fp]
             Yc = [fastest(r) - float(comm[(r["ranks"], r["mode"], r["strategy"])]["time_ms"])
-                  - O_PIECE_MS * (int(r["ranks"]) - 1) for r in fp]
+                  for r in fp]
             comp = lstsq(Xc, Yc) or [0.0, 0.0]
             if comp[1] < 0:
                 comp = [sum(Yc) / len(Yc), 0.0]
@@ -251,14 +262,14 @@ def main():
             for r in fp:
                 p, st = int(r["ranks"]), r["strategy"]
                 bmb = float(r["bytes_sent_max_rank"]) / 1e6
-                t = t_net(bmb, st, p) + ac + gc * bmb + O_PIECE_MS * (p - 1)
+                t = t_net(bmb, st, p) + ac + gc * bmb
                 res.append((t - fastest(r)) / fastest(r))
                 fit_rows.append([mode, st, p, fmt(float(comm[(r["ranks"], mode, st)]["time_ms"]), 2),
                                  fmt(t_net(bmb, st, p), 2), fmt(fastest(r), 2), fmt(median(r), 2),
                                  fmt(t, 2), f"{100 * (t - fastest(r)) / fastest(r):+.0f}%"])
             rms = math.sqrt(sum(e * e for e in res) / len(res))
-            par_rows.append([mode, fmt(an, 3), fmt(bn, 4), fmt(cn, 4), fmt(ac, 1), fmt(gc, 2),
-                             fmt(O_PIECE_MS * 1e3, 1), f"{100 * rms:.0f}%"])
+            par_rows.append([mode, fmt(an, 2), fmt(bn * 1e3, 1), fmt(cn, 2), fmt(ac, 1), fmt(gc, 2),
+                             f"{100 * rms:.0f}%"])
             for st in ("radixk", "bswap", "tree"):
                 sp = sorted([r for r in fp if r["strategy"] == st], key=lambda r: int(r["ranks"]))
                 if len(sp) < 2:
@@ -270,13 +281,13 @@ def main():
                 for p in PROJECT:
                     bp = math.exp(pw[0] + pw[1] * math.log(p))
                     tn = t_net(bp, st, p)
-                    t = tn + ac + gc * bp + O_PIECE_MS * (p - 1)
+                    t = tn + ac + gc * bp
                     model_rows.append([mode, st, p, t, bp])
                     if p >= 1024:
                         row.append(f"{t:.0f} (net {tn:.1f}; {bp:.2f} MB)")
                 proj_rows.append(row)
-        table(["mode", "net a ms", "net b ms/MB", "net c ms/round", "comp a ms", "comp g ms/MB",
-               "o us/piece (assumed)", "rms error vs fastest frame"], par_rows)
+        table(["mode", "net a ms", "net o us/rank", "net c ms/round", "comp a ms", "comp g ms/MB",
+               "rms error vs fastest frame"], par_rows)
         md.append("Fit against the simulated points:")
         md.append("")
         table(["mode", "strategy", "P", "network-only ms", "T_net model", "full ms (fastest)",
