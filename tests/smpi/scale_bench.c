@@ -436,7 +436,7 @@ int main(int argc, char **argv)
         MPI_Abort(MPI_COMM_WORLD, 2);
     }
     MPI_Barrier(MPI_COMM_WORLD);
-    if (rank == 0) wl_zero_file_release();
+    wl_zero_file_release(); /* every rank: under mpiexec each has its own file */
     stats[0] = img.fragments;
     stats[1] = img.active_pixels;
     stats[2] = img.layers;

@@ -84,8 +84,8 @@ typedef struct wl_image {
 
 /* Renders rank's blocks.  0, or -1 (no memory). */
 /* The buffers are private mappings of a file of zeros shared by the
- * process's ranks (workload.c says why); once every rank has rendered, one
- * rank removes the file's name (the mappings stay). */
+ * process's ranks (workload.c says why); once every rank has rendered, the
+ * file's name is removed (the mappings stay; removing it twice is harmless). */
 void wl_zero_file_release(void);
 int wl_render_rank(const wl_scene *s, int rank, wl_image *img);
 void wl_image_free(wl_image *img);
