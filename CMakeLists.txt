@@ -164,6 +164,11 @@ if(icet_build_tests)
   add_subdirectory(tests)
   add_subdirectory(tests/conformance)
   add_subdirectory(tests/consumer)
+  # SimGrid's SMPI rebuilds the library with its own compiler: once, in the
+  # plain build, is enough (the sanitized build's flags do not apply).
+  if(NOT ICET_SANITIZE)
+    add_subdirectory(tests/smpi)
+  endif()
   # The receive path's fuzz target: libFuzzer comes with clang.
   if(ICET_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "Clang")
     add_subdirectory(tests/fuzz)

@@ -6,7 +6,7 @@ set -euo pipefail
 # Open MPI is the default MPI; MPICH is for the test command's third build
 # (Debian's alternatives keep Open MPI the default with both installed).
 packages=(cmake gcc clang make libopenmpi-dev openmpi-bin mpich libmpich-dev
-          libopenexr-dev openexr libpng-dev gnuplot-nox)
+          libopenexr-dev openexr libpng-dev gnuplot-nox libsimgrid-dev)
 
 missing=()
 for p in "${packages[@]}"; do

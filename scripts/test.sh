@@ -78,8 +78,10 @@ suite sanitize "${ICET_SANITIZE_CC:-clang}" Debug -DICET_SANITIZE=ON
 # t_corrupt_peer.np4 is left out too until the MPI layer copes with MPICH
 # raising MPI_Wait's errors (a truncated receive from the corrupt peer) on
 # MPI_COMM_WORLD's fatal handler instead of IceT's MPI_ERRORS_RETURN
-# communicator (doc/build.md).  ICET_MPICH_CTEST_ARGS= (empty) runs them all.
-mpich_default='-LE ^np([5-9]|[1-9][0-9]+)$ -E ^t_corrupt_peer\.np4$'
+# communicator (doc/build.md), and the SimGrid test (label smpi), which
+# rebuilds the library with smpicc and has run in the plain build already.
+# ICET_MPICH_CTEST_ARGS= (empty) runs them all.
+mpich_default='-LE ^(np([5-9]|[1-9][0-9]+)|smpi)$ -E ^t_corrupt_peer\.np4$'
 read -r -a mpich_ctest_args <<< "${ICET_MPICH_CTEST_ARGS-$mpich_default}"
 suite mpich "${ICET_MPICH_CC:-gcc}" RelWithDebInfo \
   -DMPI_C_COMPILER=mpicc.mpich -DMPIEXEC_EXECUTABLE=/usr/bin/mpiexec.mpich \
