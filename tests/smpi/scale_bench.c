@@ -332,7 +332,7 @@ static void run_config(const options *o, const wl_scene *s, const wl_image *img,
     static double my_msgs[NUM_BINS], my_bytes[NUM_BINS];
     memset(r, 0, sizeof(*r));
     icetSingleImageStrategy(si);
-    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);
+    icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);   /* all modes */
     icetSetDepthFormat(m->layered ? ICET_IMAGE_DEPTH_FLOAT : ICET_IMAGE_DEPTH_NONE);
     if (m->layered) icetDisable(ICET_ORDERED_COMPOSITE);
     else {
@@ -503,7 +503,7 @@ int main(int argc, char **argv)
             icetResetTiles();
             icetAddTile(0, 0, o.wl.width, o.wl.height, 0);
             icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-            icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);
+            icetCompositeMode(ICET_COMPOSITE_MODE_BLEND);  /* every mode */
             run_config(&o, &scene, &img, order, m, sd->value, &counts, rank, &r,
                        bins_sum, bins_max);
             icetDestroyContext(context);
