@@ -311,15 +311,11 @@ static IceTSizeType cc_probe(IceTCommunicator self, int src, int tag)
     IceTCommProbeFunction probe = icetCommFindProbe(CC_INNER(self));
     return probe ? probe(CC_INNER(self), src, tag) : -1;
 }
+/* Registered only when the wrapped communicator has one. */
 static IceTSizeType cc_received(IceTCommunicator self,
                                 IceTCommRequest *request)
 {
-    IceTCommReceivedFunction received = icetCommFindReceived(CC_INNER(self));
-    if (received == NULL) {
-        cc_wait(self, request);
-        return -1;
-    }
-    return received(CC_INNER(self), request);
+    return icetCommFindReceived(CC_INNER(self))(CC_INNER(self), request);
 }
 
 IceTCommunicator th_corrupt_comm(IceTCommunicator inner)

@@ -129,37 +129,37 @@ icetBoundingVertices(IceTInt size, IceTEnum type,
 
     /* No vertices: the bounds are cleared, whatever the other arguments
      * say (IceT 2.2 does the same; icetBoundingVertices(0, ICET_VOID, 0, 0,
-     * NULL) is the usual way to say "no bounds"). */
+     * NULL) is the usual way to say "no bounds"), through the same stores
+     * as any other count. */
     if (count < 1) {
-        const IceTDouble none[1] = { 0.0 };
-        icetStateSetDoublev(ICET_GEOMETRY_BOUNDS, 0, none);
-        icetStateSetInteger(ICET_NUM_BOUNDING_VERTS, count < 0 ? 0 : count);
-        return;
+        count = 0;
+        type_size = 0;
+    } else {
+        switch (type) {
+        case ICET_SHORT:  type_size = (IceTSizeType)sizeof(IceTShort);  break;
+        case ICET_INT:    type_size = (IceTSizeType)sizeof(IceTInt);    break;
+        case ICET_FLOAT:  type_size = (IceTSizeType)sizeof(IceTFloat);  break;
+        case ICET_DOUBLE: type_size = (IceTSizeType)sizeof(IceTDouble); break;
+        default:
+            icetRaiseError(ICET_INVALID_ENUM,
+                           "icetBoundingVertices: bad type 0x%X.",
+                           (unsigned)type);
+            return;
+        }
+        if (size < 1 || size > 4 || stride < 0 || pointer == NULL
+            || (IceTInt64)count*3
+                   > 0x7FFFFFFF/(IceTInt64)sizeof(IceTDouble)) {
+            icetRaiseError(ICET_INVALID_VALUE,
+                           "icetBoundingVertices: bad vertices (size %d,"
+                           " stride %d, count %d, pointer %p).", (int)size,
+                           (int)stride, (int)count, pointer);
+            return;
+        }
+        if (stride == 0) stride = size*type_size;
     }
-
-    switch (type) {
-    case ICET_SHORT:  type_size = (IceTSizeType)sizeof(IceTShort);  break;
-    case ICET_INT:    type_size = (IceTSizeType)sizeof(IceTInt);    break;
-    case ICET_FLOAT:  type_size = (IceTSizeType)sizeof(IceTFloat);  break;
-    case ICET_DOUBLE: type_size = (IceTSizeType)sizeof(IceTDouble); break;
-    default:
-        icetRaiseError(ICET_INVALID_ENUM,
-                       "icetBoundingVertices: bad type 0x%X.",
-                       (unsigned)type);
-        return;
-    }
-    if (size < 1 || size > 4 || stride < 0 || pointer == NULL
-        || (IceTInt64)count*3 > 0x7FFFFFFF/(IceTInt64)sizeof(IceTDouble)) {
-        icetRaiseError(ICET_INVALID_VALUE,
-                       "icetBoundingVertices: bad vertices (size %d, stride"
-                       " %d, count %d, pointer %p).", (int)size, (int)stride,
-                       (int)count, pointer);
-        return;
-    }
-    if (stride == 0) stride = size*type_size;
 
     verts = icetStateAllocateDouble(ICET_GEOMETRY_BOUNDS, 3*count);
-    if (verts == NULL) return;
+    if (verts == NULL && count > 0) return;
     for (i = 0; i < count; i++) {
         const IceTByte *vertex = (const IceTByte *)pointer
                                  + (size_t)i*(size_t)stride;
