@@ -26,14 +26,6 @@ typedef struct {
     IceTFloat color[4];
 } IceTLayeredBackground;
 
-static inline IceTUByte icetLayeredToUByte(IceTFloat v)
-{
-    const IceTFloat scaled = v*255.0f + 0.5f;
-    if (!(scaled > 0.0f)) return 0;
-    if (scaled >= 255.0f) return 255;
-    return (IceTUByte)scaled;
-}
-
 /* Blends the fragment at f under the running colour: per channel
  * acc = c + (1 - a)*acc.  Every layered blend goes through this, back to
  * front, so each pixel's result is the same float operations in the same
@@ -85,9 +77,10 @@ ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
                                            const IceTByte *rec,
                                            IceTSizeType n,
                                            const IceTFloat *background,
-                                           const int is_float)
+                                           const int is_float,
+                                           const IceTSizeType depth_bytes)
 {
-    const IceTSizeType frag = (is_float ? 16 : 4) + 4;
+    const IceTSizeType frag = (is_float ? 16 : 4) + depth_bytes;
     const IceTByte *f = rec + ICET_LAYER_COUNT_BYTES + n*frag;
     IceTFloat r = background[0], g = background[1];
     IceTFloat b = background[2], a = background[3];
@@ -132,7 +125,7 @@ ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
     ICETD_LAYERED_UNIFORM_(header, active, 8)
 #define ICETD_PUT_COLOR(co, rec) \
     icetBlendFragments((co), (rec), icetLoadLayerCount(rec), \
-                       ICETD_BG_(background), 0)
+                       ICETD_BG_(background), 0, 4)
 #define ICETD_PUT_DEPTH(dp, rec) \
     memcpy((dp), (rec) + ICET_LAYER_COUNT_BYTES + 4, 4)
 #include "decompress_body.h"
@@ -149,7 +142,42 @@ ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
     ICETD_LAYERED_UNIFORM_(header, active, 20)
 #define ICETD_PUT_COLOR(co, rec) \
     icetBlendFragments((co), (rec), icetLoadLayerCount(rec), \
-                       ICETD_BG_(background), 1)
+                       ICETD_BG_(background), 1, 4)
+#define ICETD_PUT_DEPTH(dp, rec) \
+    memcpy((dp), (rec) + ICET_LAYER_COUNT_BYTES + 16, 4)
+#include "decompress_body.h"
+
+/* Intervals: fragments of two depths; the front one is the pixel's. */
+#define ICETD_FUNCTION        icetDecodeIntervalUByte
+#define ICETD_COLOR_BYTES     4
+#define ICETD_DEPTH_BYTES     0
+#define ICETD_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETD_SECTION_BYTES(header, active) \
+    ICETD_LAYERED_SECTION_(header, active, 12)
+#define ICETD_RECORD_BYTES(rec) \
+    (ICET_LAYER_COUNT_BYTES + icetLoadLayerCount(rec)*12)
+#define ICETD_UNIFORM_RECORD_BYTES(header, active) \
+    ICETD_LAYERED_UNIFORM_(header, active, 12)
+#define ICETD_PUT_COLOR(co, rec) \
+    icetBlendFragments((co), (rec), icetLoadLayerCount(rec), \
+                       ICETD_BG_(background), 0, 8)
+#define ICETD_PUT_DEPTH(dp, rec) \
+    memcpy((dp), (rec) + ICET_LAYER_COUNT_BYTES + 4, 4)
+#include "decompress_body.h"
+
+#define ICETD_FUNCTION        icetDecodeIntervalFloat
+#define ICETD_COLOR_BYTES     16
+#define ICETD_DEPTH_BYTES     0
+#define ICETD_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETD_SECTION_BYTES(header, active) \
+    ICETD_LAYERED_SECTION_(header, active, 24)
+#define ICETD_RECORD_BYTES(rec) \
+    (ICET_LAYER_COUNT_BYTES + icetLoadLayerCount(rec)*24)
+#define ICETD_UNIFORM_RECORD_BYTES(header, active) \
+    ICETD_LAYERED_UNIFORM_(header, active, 24)
+#define ICETD_PUT_COLOR(co, rec) \
+    icetBlendFragments((co), (rec), icetLoadLayerCount(rec), \
+                       ICETD_BG_(background), 1, 8)
 #define ICETD_PUT_DEPTH(dp, rec) \
     memcpy((dp), (rec) + ICET_LAYER_COUNT_BYTES + 16, 4)
 #include "decompress_body.h"
@@ -179,6 +207,7 @@ static void icetLayeredReadBackground(IceTEnum color_format,
 }
 
 IceTSizeType icetDecodeLayered(IceTEnum color_format,
+                               IceTEnum depth_format,
                                const IceTByte *runs,
                                const IceTByte *runs_end,
                                IceTSizeType num_pixels,
@@ -186,13 +215,21 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
                                IceTByte *depth_out)
 {
     IceTLayeredBackground bg;
+    const IceTByte *b = (const IceTByte *)&bg;
+    const int ubyte = icetColorFormatBytes(color_format) == 4;
     icetLayeredReadBackground(color_format, &bg);
-    if (icetColorFormatBytes(color_format) == 4) {
-        return icetDecodeLayeredUByte(runs, runs_end, num_pixels, color_out,
-                                      depth_out, (const IceTByte *)&bg);
+    if (depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL) {
+        return ubyte
+            ? icetDecodeIntervalUByte(runs, runs_end, num_pixels, color_out,
+                                      depth_out, b)
+            : icetDecodeIntervalFloat(runs, runs_end, num_pixels, color_out,
+                                      depth_out, b);
     }
-    return icetDecodeLayeredFloat(runs, runs_end, num_pixels, color_out,
-                                  depth_out, (const IceTByte *)&bg);
+    return ubyte
+        ? icetDecodeLayeredUByte(runs, runs_end, num_pixels, color_out,
+                                 depth_out, b)
+        : icetDecodeLayeredFloat(runs, runs_end, num_pixels, color_out,
+                                 depth_out, b);
 }
 
 /* ---- Blending into a classic sparse image --------------------------------
@@ -223,10 +260,11 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRecords(IceTSparseCursor *c,
                                               IceTByte *out,
                                               const IceTFloat *background,
                                               const int is_float,
+                                              const IceTSizeType depth_bytes,
                                               const int with_depth)
 {
     const IceTSizeType color_bytes = is_float ? 16 : 4;
-    const IceTSizeType frag = color_bytes + 4;
+    const IceTSizeType frag = color_bytes + depth_bytes;
     const IceTByte *p = c->pos;
     IceTSizeType left = c->frags_left, i = 0;
     if (c->active_left > 0 && left % c->active_left == 0) {
@@ -238,7 +276,8 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRecords(IceTSparseCursor *c,
         const IceTSizeType each = left/c->active_left;
         const IceTSizeType stride = ICET_LAYER_COUNT_BYTES + each*frag;
         for (; i < k && (each == 1 || icetLoadLayerCount(p) == each); i++) {
-            icetBlendFragments(out, p, each, background, is_float);
+            icetBlendFragments(out, p, each, background, is_float,
+                               depth_bytes);
             out += color_bytes;
             if (with_depth) {
                 ICET_PUT_FRONT_DEPTH(out, each > 0 ? p + ICET_LAYER_COUNT_BYTES
@@ -253,7 +292,7 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRecords(IceTSparseCursor *c,
         IceTSizeType n = icetLoadLayerCount(p);
         if (n > left) n = left;
         left -= n;
-        icetBlendFragments(out, p, n, background, is_float);
+        icetBlendFragments(out, p, n, background, is_float, depth_bytes);
         out += color_bytes;
         if (with_depth) {
             ICET_PUT_FRONT_DEPTH(out, n > 0 ? p + ICET_LAYER_COUNT_BYTES
@@ -274,11 +313,12 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
                                            IceTByte *out,
                                            const IceTLayeredBackground *bg,
                                            const int is_float,
+                                           const IceTSizeType depth_bytes,
                                            const int with_depth,
                                            const int fill)
 {
     const IceTSizeType color_bytes = is_float ? 16 : 4;
-    const IceTSizeType frag = color_bytes + 4;
+    const IceTSizeType frag = color_bytes + depth_bytes;
     IceTSizeType done = 0;
     if (fill) {
         icetStoreU32(out, 0);
@@ -321,7 +361,8 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
             run.active_left = (IceTSizeType)active;
             run.frags_left = frags_left;
             out = icetBlendRecords(&run, (IceTSizeType)active, out,
-                                   bg->color, is_float, with_depth);
+                                   bg->color, is_float, depth_bytes,
+                                   with_depth);
             pos = run.pos;
         }
         done += (IceTSizeType)(inactive + active);
@@ -330,24 +371,31 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
 }
 
 /* One instantiation per format and output kind: chosen once per image. */
+#define ICET_BLEND_RUNS_CASES_(db)                                           \
+    switch ((is_float ? 4 : 0) | (with_depth ? 2 : 0) | (fill ? 1 : 0)) {   \
+      case 0: return icetBlendRuns(runs, end, n, out, bg, 0, db, 0, 0);     \
+      case 1: return icetBlendRuns(runs, end, n, out, bg, 0, db, 0, 1);     \
+      case 2: return icetBlendRuns(runs, end, n, out, bg, 0, db, 1, 0);     \
+      case 3: return icetBlendRuns(runs, end, n, out, bg, 0, db, 1, 1);     \
+      case 4: return icetBlendRuns(runs, end, n, out, bg, 1, db, 0, 0);     \
+      case 5: return icetBlendRuns(runs, end, n, out, bg, 1, db, 0, 1);     \
+      case 6: return icetBlendRuns(runs, end, n, out, bg, 1, db, 1, 0);     \
+      default: return icetBlendRuns(runs, end, n, out, bg, 1, db, 1, 1);    \
+    }
 static IceTByte *icetBlendRunsAny(const IceTByte *runs,
                                   const IceTByte *end,
-                                  IceTSizeType num_pixels,
+                                  IceTSizeType n,
                                   IceTByte *out,
                                   const IceTLayeredBackground *bg,
-                                  int is_float, int with_depth, int fill)
+                                  int is_float, int interval, int with_depth,
+                                  int fill)
 {
-    switch ((is_float ? 4 : 0) | (with_depth ? 2 : 0) | (fill ? 1 : 0)) {
-      case 0: return icetBlendRuns(runs, end, num_pixels, out, bg, 0, 0, 0);
-      case 1: return icetBlendRuns(runs, end, num_pixels, out, bg, 0, 0, 1);
-      case 2: return icetBlendRuns(runs, end, num_pixels, out, bg, 0, 1, 0);
-      case 3: return icetBlendRuns(runs, end, num_pixels, out, bg, 0, 1, 1);
-      case 4: return icetBlendRuns(runs, end, num_pixels, out, bg, 1, 0, 0);
-      case 5: return icetBlendRuns(runs, end, num_pixels, out, bg, 1, 0, 1);
-      case 6: return icetBlendRuns(runs, end, num_pixels, out, bg, 1, 1, 0);
-      default: return icetBlendRuns(runs, end, num_pixels, out, bg, 1, 1, 1);
+    if (interval) {
+        ICET_BLEND_RUNS_CASES_(8)
     }
+    ICET_BLEND_RUNS_CASES_(4)
 }
+#undef ICET_BLEND_RUNS_CASES_
 
 /* A classic sparse image of width x height in state buffer buffer_pname
  * for blended records of color_format (plus depth unless
@@ -441,6 +489,8 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
                                + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
                            num_pixels, icetSparseImageRuns(out), &bg,
                            icetColorFormatBytes(color_format) == 16,
+                           header[ICET_IMAGE_DEPTH_FORMAT_INDEX]
+                               == (IceTInt)ICET_IMAGE_DEPTH_FLOAT_INTERVAL,
                            icetSparseImageGetDepthFormat(out)
                                == ICET_IMAGE_DEPTH_FLOAT,
                            icetBlendFills(color_format, &bg));
@@ -479,10 +529,11 @@ ICET_ALWAYS_INLINE void icetBlendCopyStretch(IceTSparseCursor *c,
                                              IceTSparseWriter *w,
                                              IceTSizeType k,
                                              const int is_float,
+                                             const IceTSizeType depth_bytes,
                                              const int with_depth)
 {
     w->out = icetBlendRecords(c, k, w->out, c->blend_bg, is_float,
-                              with_depth);
+                              depth_bytes, with_depth);
     w->active += (IceTUInt)k;
 }
 
@@ -492,10 +543,11 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
                                               IceTSparseWriter *w,
                                               IceTSizeType k,
                                               const int is_float,
+                                              const IceTSizeType depth_bytes,
                                               const int with_depth)
 {
     const IceTSizeType color_bytes = is_float ? 16 : 4;
-    const IceTSizeType frag = color_bytes + 4;
+    const IceTSizeType frag = color_bytes + depth_bytes;
     const IceTFloat bg_r = f->blend_bg[0];
     const IceTFloat bg_g = f->blend_bg[1];
     const IceTFloat bg_b = f->blend_bg[2];
@@ -511,7 +563,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
         for (i = 0; i < k; i++) {
             const IceTByte *x = pf + ICET_LAYER_COUNT_BYTES;
             const IceTByte *y = pb + ICET_LAYER_COUNT_BYTES;
-            const int back_first = icetFragmentBefore(y, x, color_bytes);
+            const int back_first = icetFragmentBefore(y, x, color_bytes,
+                                                      depth_bytes);
             const IceTByte *near = back_first ? y : x;
             const IceTByte *far = back_first ? x : y;
             IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
@@ -543,14 +596,15 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
             ef = sf + nf*frag;
             eb = sb + nb*frag;
             if (nb > 0 && (nf == 0 || icetFragmentBefore(sb, sf,
-                                                         color_bytes))) {
+                                                         color_bytes,
+                                                         depth_bytes))) {
                 near = sb;
             } else if (nf > 0) {
                 near = sf;
             }
             while (ef > sf && eb > sb) {
                 const IceTByte *lf = ef - frag, *lb = eb - frag;
-                if (icetFragmentBefore(lb, lf, color_bytes)) {
+                if (icetFragmentBefore(lb, lf, color_bytes, depth_bytes)) {
                     ICET_BLEND_FRAGMENT(lf, is_float, r, g, bl, a);
                     ef = lf;
                 } else {
@@ -587,32 +641,66 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeBlendStretch((f), (b), (w), (k), 0, 0)
-#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 0)
+    icetMergeBlendStretch((f), (b), (w), (k), 0, 4, 0)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 4, 0)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION        icetMergeBlendUByteDepth
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeBlendStretch((f), (b), (w), (k), 0, 1)
-#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 1)
+    icetMergeBlendStretch((f), (b), (w), (k), 0, 4, 1)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 4, 1)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION        icetMergeBlendFloat
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeBlendStretch((f), (b), (w), (k), 1, 0)
-#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 0)
+    icetMergeBlendStretch((f), (b), (w), (k), 1, 4, 0)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 4, 0)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION        icetMergeBlendFloatDepth
 #define ICETCC_SPLIT_NAME(x)   x##MergeIn
 #define ICETCC_WRITER_NAME(x)  x##BlendOut
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeBlendStretch((f), (b), (w), (k), 1, 1)
-#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 1)
+    icetMergeBlendStretch((f), (b), (w), (k), 1, 4, 1)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 4, 1)
+#include "cc_composite_body.h"
+
+/* Intervals: the last merge blends every fragment, so it is the same
+ * walk over records of two depths. */
+#define ICETCC_FUNCTION        icetMergeBlendIntervalUByte
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 0, 8, 0)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 8, 0)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION        icetMergeBlendIntervalUByteDepth
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 0, 8, 1)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 0, 8, 1)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION        icetMergeBlendIntervalFloat
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 1, 8, 0)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 8, 0)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION        icetMergeBlendIntervalFloatDepth
+#define ICETCC_SPLIT_NAME(x)   x##MergeIn
+#define ICETCC_WRITER_NAME(x)  x##BlendOut
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeBlendStretch((f), (b), (w), (k), 1, 8, 1)
+#define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 8, 1)
 #include "cc_composite_body.h"
 
 #undef ICET_PUT_FRONT_DEPTH
@@ -620,6 +708,7 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
                                             IceTSparseCursor *back,
                                             IceTEnum color_format,
+                                            IceTEnum depth_format,
                                             IceTSizeType width,
                                             IceTSizeType height,
                                             IceTEnum buffer_pname,
@@ -628,6 +717,7 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     IceTLayeredBackground bg;
     IceTSparseImage out;
     IceTByte *runs, *end;
+    IceTSizeType n;
     int is_float, with_depth;
 
     icetLayeredReadBackground(color_format, &bg);
@@ -642,15 +732,18 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
     runs = icetSparseImageRuns(out);
     icetTimingLayerMergeBegin();
-    switch ((is_float ? 2 : 0) | (with_depth ? 1 : 0)) {
-      case 0: end = icetMergeBlendUByte(front, back, width*height, runs);
+    n = width*height;
+    switch ((depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL ? 4 : 0)
+            | (is_float ? 2 : 0) | (with_depth ? 1 : 0)) {
+      case 0: end = icetMergeBlendUByte(front, back, n, runs); break;
+      case 1: end = icetMergeBlendUByteDepth(front, back, n, runs); break;
+      case 2: end = icetMergeBlendFloat(front, back, n, runs); break;
+      case 3: end = icetMergeBlendFloatDepth(front, back, n, runs); break;
+      case 4: end = icetMergeBlendIntervalUByte(front, back, n, runs); break;
+      case 5: end = icetMergeBlendIntervalUByteDepth(front, back, n, runs);
               break;
-      case 1: end = icetMergeBlendUByteDepth(front, back, width*height, runs);
-              break;
-      case 2: end = icetMergeBlendFloat(front, back, width*height, runs);
-              break;
-      default: end = icetMergeBlendFloatDepth(front, back, width*height,
-                                              runs);
+      case 6: end = icetMergeBlendIntervalFloat(front, back, n, runs); break;
+      default: end = icetMergeBlendIntervalFloatDepth(front, back, n, runs);
                break;
     }
     icetTimingLayerMergeEnd();

@@ -206,13 +206,22 @@ typedef struct { IceTByte *out; } IceTClassicOut;
 void icetLayeredResetOverflow(void)
 {
     IceTFrameState *frame = icetFrameState();
-    if (frame != NULL) frame->overflowed = ICET_FALSE;
+    if (frame != NULL) {
+        frame->overflowed = ICET_FALSE;
+        frame->overlapped = ICET_FALSE;
+    }
 }
 
 IceTBoolean icetLayeredOverflowed(void)
 {
     const IceTFrameState *frame = icetFrameState();
     return frame != NULL && frame->overflowed;
+}
+
+IceTBoolean icetLayeredOverlapped(void)
+{
+    const IceTFrameState *frame = icetFrameState();
+    return frame != NULL && frame->overlapped;
 }
 
 void icetLayeredSetOverflowCheck(IceTBoolean check)
@@ -229,28 +238,61 @@ static IceTBoolean icetLayeredCheckOverflow(void)
     return frame == NULL || frame->overflow_check;
 }
 
+/* Puts fragment src after the last one written of the pixel whose list
+ * starts at first (out is the end of what is written).  With intervals
+ * (depth_bytes 8) a fragment that meets the last one is blended into it
+ * instead (early blending), and one that starts before the last one ends
+ * is noted in *overlap: fragments of a decomposition never overlap. */
+ICET_ALWAYS_INLINE IceTByte *icetEmitFragment(IceTByte *out,
+                                              const IceTByte *first,
+                                              const IceTByte *src,
+                                              const IceTSizeType color_bytes,
+                                              const IceTSizeType depth_bytes,
+                                              unsigned *overlap)
+{
+    const IceTSizeType frag = color_bytes + depth_bytes;
+    if (depth_bytes == 8 && out != first) {
+        IceTByte *last = out - frag;
+        const IceTFloat back = icetLoadF32(last + color_bytes + 4);
+        const IceTFloat front = icetLoadF32(src + color_bytes);
+        if (front == back) {
+            icetFragmentAbsorb(last, src, color_bytes);
+            return out;
+        }
+        *overlap |= (unsigned)(front < back);
+    }
+    memcpy(out, src, (size_t)frag);
+    return out + frag;
+}
+
 /* Merges the next k records of f and b (both active) into w.  color_bytes
- * is a constant at every call, so each instantiation has its own loop.  A
- * merged list longer than IceTLayerCount holds keeps its front-most
- * fragments and the cut is noted.  The test stays even where the
- * allgathered layer counts rule it out (a predictable branch): a peer may
- * send more fragments than it declared, and a count that wrapped would no
- * longer describe its record (the decoder would read past it); the caller
- * reports such a cut as the lie it is.
+ * and depth_bytes (4, or 8 for intervals) are constants at every call, so
+ * each instantiation has its own loop.  With intervals, fragments that
+ * meet are blended as they are merged (icetEmitFragment), so a merged
+ * list may be shorter than its inputs together.  A merged list longer
+ * than IceTLayerCount holds keeps its front-most fragments and the cut is
+ * noted.  The test stays even where the allgathered layer counts rule it
+ * out (a predictable branch): a peer may send more fragments than it
+ * declared, and a count that wrapped would no longer describe its record
+ * (the decoder would read past it); the caller reports such a cut as the
+ * lie it is.
  * Cursors live in locals: the copies write bytes, which the compiler must
  * assume could alias the structs. */
 ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
                                                 IceTSparseCursor *b,
                                                 IceTSparseWriter *w,
                                                 IceTSizeType k,
-                                                const IceTSizeType color_bytes)
+                                                const IceTSizeType color_bytes,
+                                                const IceTSizeType depth_bytes)
 {
-    const IceTSizeType frag = color_bytes + 4;
+    const IceTSizeType frag = color_bytes + depth_bytes;
+    const int early = depth_bytes == 8;
     const IceTByte *pf = f->pos, *pb = b->pos;
     IceTSizeType left_f = f->frags_left, left_b = b->frags_left;
     IceTSizeType frags = 0, i;
     IceTByte *out = w->out;
     IceTBoolean overflow = ICET_FALSE;
+    unsigned overlap = 0;
 
     if (left_f == f->active_left && left_b == b->active_left) {
         /* The rest of both runs has one fragment a pixel (1-layer
@@ -261,13 +303,21 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         for (i = 0; i < k; i++) {
             const IceTByte *a = pf + ICET_LAYER_COUNT_BYTES;
             const IceTByte *c = pb + ICET_LAYER_COUNT_BYTES;
-            const int back_first = icetFragmentBefore(c, a, color_bytes);
-            icetStoreLayerCount(out, 2);
-            memcpy(out + ICET_LAYER_COUNT_BYTES, back_first ? c : a,
-                   (size_t)frag);
-            memcpy(out + ICET_LAYER_COUNT_BYTES + frag, back_first ? a : c,
-                   (size_t)frag);
-            out += ICET_LAYER_COUNT_BYTES + 2*frag;
+            const int back_first = icetFragmentBefore(c, a, color_bytes,
+                                                      depth_bytes);
+            IceTByte *first = out + ICET_LAYER_COUNT_BYTES;
+            IceTSizeType n = 2;
+            memcpy(first, back_first ? c : a, (size_t)frag);
+            if (early) {
+                n = icetEmitFragment(first + frag, first, back_first ? a : c,
+                                     color_bytes, depth_bytes, &overlap)
+                    == first + frag ? 1 : 2;
+            } else {
+                memcpy(first + frag, back_first ? a : c, (size_t)frag);
+            }
+            icetStoreLayerCount(out, n);
+            out = first + n*frag;
+            frags += n;
             pf += rec;
             pb += rec;
         }
@@ -276,7 +326,11 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         f->frags_left = left_f - k;
         b->frags_left = left_b - k;
         w->out = out;
-        w->frags += 2*k;
+        w->frags += frags;
+        if (overlap) {
+            IceTFrameState *frame = icetFrameState();
+            if (frame != NULL) frame->overlapped = ICET_TRUE;
+        }
         return;
     }
 
@@ -285,7 +339,7 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         IceTSizeType nb = icetLoadLayerCount(pb);
         IceTSizeType total;
         const IceTByte *ef, *eb;
-        IceTByte *count_at = out;
+        IceTByte *count_at = out, *first;
         /* Counts beyond the runs' totals are corrupt: clamp, never
          * overrun. */
         if (nf > left_f) nf = left_f;
@@ -295,10 +349,12 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         pf += ICET_LAYER_COUNT_BYTES;
         pb += ICET_LAYER_COUNT_BYTES;
         out += ICET_LAYER_COUNT_BYTES;
-        if (nf == 1 && nb == 1) {
+        first = out;
+        if (!early && nf == 1 && nb == 1) {
             /* The common case; two never overflow (IceTLayerCount holds
              * at least 127). */
-            const int back_first = icetFragmentBefore(pb, pf, color_bytes);
+            const int back_first = icetFragmentBefore(pb, pf, color_bytes,
+                                                      depth_bytes);
             memcpy(out, back_first ? pb : pf, (size_t)frag);
             memcpy(out + frag, back_first ? pf : pb, (size_t)frag);
             out += 2*frag;
@@ -312,33 +368,53 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         eb = pb + nb*frag;
         total = nf + nb;
         if ((IceTInt64)total > ICET_LAYER_COUNT_MAX) {
-            /* Keeps the front-most fragments that fit. */
-            IceTSizeType written;
-            total = (IceTSizeType)ICET_LAYER_COUNT_MAX;
-            overflow = ICET_TRUE;
-            for (written = 0; written < total; written++) {
+            /* Keeps the front-most fragments that fit (early blends still
+             * join the last one kept). */
+            const IceTByte *full = first + ICET_LAYER_COUNT_MAX*frag;
+            while (pf < ef || pb < eb) {
+                const IceTByte *src;
                 if (pb < eb && (pf >= ef
-                                || icetFragmentBefore(pb, pf, color_bytes))) {
-                    memcpy(out, pb, (size_t)frag);
+                                || icetFragmentBefore(pb, pf, color_bytes,
+                                                      depth_bytes))) {
+                    src = pb;
                     pb += frag;
                 } else {
-                    memcpy(out, pf, (size_t)frag);
+                    src = pf;
                     pf += frag;
                 }
-                out += frag;
+                if (out == full
+                    && !(early && icetFragmentsMeet(out - frag, src,
+                                                    color_bytes))) {
+                    overflow = ICET_TRUE;
+                    break;
+                }
+                out = icetEmitFragment(out, first, src, color_bytes,
+                                       depth_bytes, &overlap);
             }
         } else {
             while (pf < ef && pb < eb) {
-                if (icetFragmentBefore(pb, pf, color_bytes)) {
-                    memcpy(out, pb, (size_t)frag);
+                if (icetFragmentBefore(pb, pf, color_bytes, depth_bytes)) {
+                    out = icetEmitFragment(out, first, pb, color_bytes,
+                                           depth_bytes, &overlap);
                     pb += frag;
                 } else {
-                    memcpy(out, pf, (size_t)frag);
+                    out = icetEmitFragment(out, first, pf, color_bytes,
+                                           depth_bytes, &overlap);
                     pf += frag;
                 }
-                out += frag;
             }
-            /* The rest of one list, in one piece. */
+            /* The rest of one list, in one piece (after its first
+             * fragment, which may meet the last one written). */
+            if (early && pf < ef) {
+                out = icetEmitFragment(out, first, pf, color_bytes,
+                                       depth_bytes, &overlap);
+                pf += frag;
+            }
+            if (early && pb < eb) {
+                out = icetEmitFragment(out, first, pb, color_bytes,
+                                       depth_bytes, &overlap);
+                pb += frag;
+            }
             if (pf < ef) {
                 memcpy(out, pf, (size_t)(ef - pf));
                 out += ef - pf;
@@ -348,6 +424,7 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
                 out += eb - pb;
             }
         }
+        total = (IceTSizeType)((out - first)/frag);
         icetStoreLayerCount(count_at, total);
         frags += total;
         pf = ef;
@@ -359,22 +436,38 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
     b->frags_left = left_b;
     w->out = out;
     w->frags += frags;
-    if (overflow) {
+    if (overflow || overlap) {
         IceTFrameState *frame = icetFrameState();
-        if (frame != NULL) frame->overflowed = ICET_TRUE;
+        if (frame != NULL) {
+            if (overflow) frame->overflowed = ICET_TRUE;
+            if (overlap) frame->overlapped = ICET_TRUE;
+        }
     }
 }
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte
 #define ICETCC_SPLIT_NAME(x) x##Layered
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeFragmentStretch((f), (b), (w), (k), 4)
+    icetMergeFragmentStretch((f), (b), (w), (k), 4, 4)
 #include "cc_composite_body.h"
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredFloat
 #define ICETCC_SPLIT_NAME(x) x##Layered
 #define ICETCC_MERGE_STRETCH(f, b, w, k) \
-    icetMergeFragmentStretch((f), (b), (w), (k), 16)
+    icetMergeFragmentStretch((f), (b), (w), (k), 16, 4)
+#include "cc_composite_body.h"
+
+/* Intervals: the same merge with early blending. */
+#define ICETCC_FUNCTION      icetCompositeSparseIntervalUByte
+#define ICETCC_SPLIT_NAME(x) x##Layered
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeFragmentStretch((f), (b), (w), (k), 4, 8)
+#include "cc_composite_body.h"
+
+#define ICETCC_FUNCTION      icetCompositeSparseIntervalFloat
+#define ICETCC_SPLIT_NAME(x) x##Layered
+#define ICETCC_MERGE_STRETCH(f, b, w, k) \
+    icetMergeFragmentStretch((f), (b), (w), (k), 16, 8)
 #include "cc_composite_body.h"
 
 #undef ICET_Z_INTO
@@ -674,11 +767,12 @@ static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
                                           IceTSparseCursor *front,
                                           IceTSparseCursor *back,
                                           IceTEnum *color_format_out,
+                                          IceTEnum *depth_format_out,
                                           IceTSizeType *width_out,
                                           IceTSizeType *height_out)
 {
     const IceTInt *fh, *bh;
-    IceTEnum color_format;
+    IceTEnum color_format, depth_format;
     IceTSizeType width, height, n, frag;
 
     if (!icetSparseLayeredImageUsable(front_buffer, who)
@@ -707,7 +801,15 @@ static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
                              *bh[ICET_IMAGE_HEIGHT_INDEX]));
         return ICET_FALSE;
     }
-    frag = icetLayeredFragmentBytes(color_format);
+    depth_format = (IceTEnum)fh[ICET_IMAGE_DEPTH_FORMAT_INDEX];
+    if (depth_format != (IceTEnum)bh[ICET_IMAGE_DEPTH_FORMAT_INDEX]) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: layered depth formats 0x%X"
+                       " and 0x%X cannot be merged.", who,
+                       (unsigned)depth_format,
+                       (unsigned)bh[ICET_IMAGE_DEPTH_FORMAT_INDEX]);
+        return ICET_FALSE;
+    }
+    frag = icetLayeredFragmentBytes(color_format, depth_format);
     CursorInitLayered(front, icetSparseImageRunsConst(front_buffer),
                       (const IceTByte *)fh
                           + fh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
@@ -715,6 +817,7 @@ static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
                       (const IceTByte *)bh
                           + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
     *color_format_out = color_format;
+    *depth_format_out = depth_format;
     *width_out = width;
     *height_out = height;
     return ICET_TRUE;
@@ -726,7 +829,7 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
                                  IceTSparseImage dest_buffer,
                                  const char *who)
 {
-    IceTEnum color_format;
+    IceTEnum color_format, depth_format;
     IceTSizeType width, height, n;
     IceTSparseCursor front, back;
     IceTByte *out, *end;
@@ -734,21 +837,28 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
 
     if (!icetSparseLayeredImageUsable(dest_buffer, who)
         || !icetLayeredMergeInputs(front_buffer, back_buffer, who, &front,
-                                   &back, &color_format, &width, &height)) {
+                                   &back, &color_format, &depth_format,
+                                   &width, &height)) {
         return;
     }
     n = width*height;
-    if (!icetSparseLayeredPrepareOutput(dest_buffer, color_format, width,
-                                        height, who)) {
+    if (!icetSparseLayeredPrepareOutput(dest_buffer, color_format,
+                                        depth_format, width, height, who)) {
         icetSparseImageMakeEmpty(dest_buffer);
         return;
     }
     out = icetSparseImageRuns(dest_buffer);
     icetTimingLayerMergeBegin();
     cut_before = icetLayeredOverflowed();
-    end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
-        ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
-        : icetCompositeSparseLayeredFloat(&front, &back, n, out);
+    if (depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL) {
+        end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+            ? icetCompositeSparseIntervalUByte(&front, &back, n, out)
+            : icetCompositeSparseIntervalFloat(&front, &back, n, out);
+    } else {
+        end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+            ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
+            : icetCompositeSparseLayeredFloat(&front, &back, n, out);
+    }
     icetTimingLayerMergeEnd();
     if (!icetLayeredCheckOverflow() && icetLayeredOverflowed()
         && !cut_before) {
@@ -773,18 +883,18 @@ IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
                                                  IceTEnum buffer_pname)
 {
     static const char who[] = "icetSparseLayeredMergeBlendAlloc";
-    IceTEnum color_format;
+    IceTEnum color_format, depth_format;
     IceTSizeType width, height;
     IceTSparseCursor fc, bc;
     /* A pixel that could overflow keeps its front-most fragments: that
      * cut needs the merged list. */
     if (icetLayeredCheckOverflow()) return icetSparseImageNull();
     if (!icetLayeredMergeInputs(front, back, who, &fc, &bc, &color_format,
-                                &width, &height)) {
+                                &depth_format, &width, &height)) {
         return icetSparseImageNull();
     }
-    return icetSparseLayeredMergeBlend(&fc, &bc, color_format, width, height,
-                                       buffer_pname, who);
+    return icetSparseLayeredMergeBlend(&fc, &bc, color_format, depth_format,
+                                       width, height, buffer_pname, who);
 }
 
 IceTSparseImage

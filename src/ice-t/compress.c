@@ -67,6 +67,8 @@
 #define ICET_FOUND_BAD_DEPTH 1u     /* NaN or outside [0, 1] */
 #define ICET_FOUND_BAD_ORDER 2u     /* a depth before its predecessor */
 #define ICET_FOUND_TIES      4u     /* equal depths in one pixel */
+#define ICET_FOUND_OVERLAP   8u     /* intervals: a front before the
+                                       previous back */
 
 static inline void icetLayeredCheckDepth(IceTFloat d, IceTFloat prev,
                                          unsigned *findings)
@@ -198,6 +200,57 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
     return rec + n*frag;
 }
 
+/* Intervals (DEPTH_FLOAT_INTERVAL, two floats a fragment): the pixel's
+ * fragments up to its first empty one, each checked (0 <= front <= back
+ * <= 1, front not before the previous back) and blended into the one
+ * before when it starts exactly where that one ends: early blending
+ * within a rank's own list (doc/layered.md), so what is sent is already
+ * as short as this rank can make it.  A fragment that overlaps its
+ * predecessor is kept as it is and noted. */
+ICET_ALWAYS_INLINE IceTByte *icetLayeredPutInterval(IceTByte *out,
+                                                   const IceTByte *cp,
+                                                   const IceTByte *dp,
+                                                   IceTSizeType *num,
+                                                   const IceTSizeType layers,
+                                                   unsigned *findings,
+                                                   const IceTSizeType color_bytes,
+                                                   const IceTSizeType alpha_offset,
+                                                   const int is_float)
+{
+    const IceTSizeType frag = color_bytes + 8;
+    IceTByte *first = out + ICET_LAYER_COUNT_BYTES, *rec = first;
+    IceTFloat prev_back = 0.0f;
+    IceTSizeType l;
+    for (l = 0; l < layers; l++) {
+        const IceTByte *color = cp + l*color_bytes;
+        const IceTFloat front = icetLoadF32(dp + 8*l);
+        const IceTFloat back = icetLoadF32(dp + 8*l + 4);
+        if (is_float ? icetLoadF32(color + alpha_offset) == 0.0f
+                     : color[alpha_offset] == 0) {
+            break;
+        }
+        if (!(front >= 0.0f && front <= back && back <= 1.0f)) {
+            *findings |= ICET_FOUND_BAD_DEPTH;
+        } else if (rec != first && front < prev_back) {
+            *findings |= ICET_FOUND_OVERLAP;
+        }
+        if (rec != first && front == prev_back) {
+            IceTByte held[24];
+            memcpy(held, color, (size_t)color_bytes);
+            memcpy(held + color_bytes, dp + 8*l, 8);
+            icetFragmentAbsorb(rec - frag, held, color_bytes);
+        } else {
+            memcpy(rec, color, (size_t)color_bytes);
+            memcpy(rec + color_bytes, dp + 8*l, 8);
+            rec += frag;
+        }
+        prev_back = back;
+    }
+    *num = (IceTSizeType)((rec - first)/frag);
+    icetStoreLayerCount(out, *num);
+    return rec;
+}
+
 /* Z_BUFFER with layered input: the front-most fragment is the pixel. */
 static inline int icetLayeredFrontActive(const IceTByte *cp,
                                          const IceTByte *dp,
@@ -305,6 +358,33 @@ static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp,
 #define ICETC_PIXEL_ELEMENTS  walk->layers
 #include "compress_body.h"
 
+#define ICETC_FUNCTION        icetCompressIntervalUByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     8
+#define ICETC_ACTIVE(cp, dp)  (walk->layers > 0 && (cp)[3] != 0)
+#define ICETC_PIXEL_ELEMENTS  walk->layers
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutInterval((out), (cp), (dp), &(n), walk->layers,  \
+                                    walk->findings, 4, 3, 0))
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressIntervalFloat
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     8
+#define ICETC_ACTIVE(cp, dp)  \
+    (walk->layers > 0 && icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_PIXEL_ELEMENTS  walk->layers
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutInterval((out), (cp), (dp), &(n), walk->layers,  \
+                                    walk->findings, 16, 12, 1))
+#include "compress_body.h"
+
 #undef ICET_LAYERED_RUN_EXTRA_
 #undef ICET_LAYERED_WRITE_COUNT_
 
@@ -318,7 +398,7 @@ static void icetSortPixelFragments(IceTByte *first, IceTSizeType n,
     for (i = 1; i < n; i++) {
         memcpy(held, first + i*frag, (size_t)frag);
         for (j = i; j > 0 && icetFragmentBefore(held, first + (j - 1)*frag,
-                                                color_bytes); j--) {
+                                                color_bytes, 4); j--) {
             memcpy(first + j*frag, first + (j - 1)*frag, (size_t)frag);
         }
         memcpy(first + j*frag, held, (size_t)frag);
@@ -372,23 +452,33 @@ static void icetCompressWalkLayered(const IceTImage image,
 {
     const IceTEnum mode = icetCurrentCompositeMode();
     const IceTEnum in_color = icetImageGetColorFormat(image);
+    const IceTEnum in_depth = icetImageGetDepthFormat(image);
+    const int interval = in_depth == ICET_IMAGE_DEPTH_FLOAT_INTERVAL;
     const IceTSizeType layers = icetLayeredImageGetNumLayers(image);
     IceTByte *end = NULL;
     unsigned findings = 0;
     IceTBoolean ok;
 
-    if (icetImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT
+    if ((in_depth != ICET_IMAGE_DEPTH_FLOAT && !interval)
         || (in_color != ICET_IMAGE_COLOR_RGBA_UBYTE
             && in_color != ICET_IMAGE_COLOR_RGBA_FLOAT)) {
         icetRaiseError(ICET_INVALID_OPERATION,
                        "%s: layered images need RGBA_UBYTE or RGBA_FLOAT"
-                       " colour and DEPTH_FLOAT depth.", who);
+                       " colour and DEPTH_FLOAT or DEPTH_FLOAT_INTERVAL"
+                       " depth.", who);
+        icetSparseImageMakeEmpty(out);
+        return;
+    }
+    if (interval && mode != ICET_COMPOSITE_MODE_BLEND) {
+        icetRaiseError(ICET_INVALID_OPERATION,
+                       "%s: layered images of DEPTH_FLOAT_INTERVAL are"
+                       " composited in BLEND mode only.", who);
         icetSparseImageMakeEmpty(out);
         return;
     }
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
-        ok = icetSparseLayeredPrepareOutput(out, in_color, out_width,
-                                            out_height, who);
+        ok = icetSparseLayeredPrepareOutput(out, in_color, in_depth,
+                                            out_width, out_height, who);
     } else if (mode == ICET_COMPOSITE_MODE_Z_BUFFER) {
         ok = icetSparseImagePrepareOutput(out, in_color,
                                           ICET_IMAGE_DEPTH_FLOAT, out_width,
@@ -420,7 +510,11 @@ static void icetCompressWalkLayered(const IceTImage image,
     walk->findings = &findings;
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
         IceTByte *runs = icetSparseImageRuns(out);
-        if (layers == 1) {
+        if (interval) {
+            end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+                ? icetCompressIntervalUByte(walk, runs)
+                : icetCompressIntervalFloat(walk, runs);
+        } else if (layers == 1) {
             end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
                 ? icetCompressLayered1UByte(walk, runs)
                 : icetCompressLayered1Float(walk, runs);
@@ -442,11 +536,18 @@ static void icetCompressWalkLayered(const IceTImage image,
     walk->findings = NULL;
     if (findings & ICET_FOUND_BAD_DEPTH) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: a fragment has a depth that"
-                       " is NaN or outside [0, 1].", who);
+                       " is NaN or outside [0, 1]%s.", who,
+                       interval ? ", or a back depth before its front" : "");
     }
     if (findings & ICET_FOUND_BAD_ORDER) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: the fragments of a pixel"
                        " are not sorted front to back.", who);
+    }
+    if (findings & ICET_FOUND_OVERLAP) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: the depth intervals of a"
+                       " pixel's fragments overlap or are not sorted front"
+                       " to back (a front depth before the previous back).",
+                       who);
     }
 }
 

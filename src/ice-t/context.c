@@ -172,4 +172,5 @@ void icetFrameStateReset(IceTFrameState *frame)
     frame->blend_pieces = ICET_FALSE;
     frame->in_callback = ICET_FALSE;
     frame->overflowed = ICET_FALSE;
+    frame->overlapped = ICET_FALSE;
 }

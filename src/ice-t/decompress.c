@@ -186,6 +186,7 @@ static void icetDecompressLayered(const IceTSparseImage compressed_image,
     }
     icetTimingBlendBegin();
     done = icetDecodeLayered(color_format,
+                             (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX],
                              icetSparseImageRunsConst(compressed_image),
                              (const IceTByte *)header
                                  + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
@@ -198,7 +199,8 @@ static void icetDecompressLayered(const IceTSparseImage compressed_image,
         icetStoreU32(fill, (IceTUInt)(num_pixels - done));
         icetStoreU32(fill + 4, 0);
         icetStoreU32(fill + 8, 0);
-        icetDecodeLayered(color_format, fill, fill + 12, num_pixels - done,
+        icetDecodeLayered(color_format, ICET_IMAGE_DEPTH_FLOAT, fill,
+                          fill + 12, num_pixels - done,
                           color_out + (size_t)done
                                       *icetColorFormatBytes(color_format),
                           depth_out ? depth_out + (size_t)done*4 : NULL);

@@ -78,6 +78,22 @@ static IceTBoolean frame_agree(IceTBoolean ok, const char *who)
     return ok;
 }
 
+/* A classic frame's images have one depth a pixel: two (intervals) are
+ * for layered frames.  Raises ICET_INVALID_OPERATION naming who if the
+ * state asks for them. */
+static IceTBoolean classic_depth_format(const char *who)
+{
+    IceTEnum dformat = 0;
+    icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
+    if (dformat == ICET_IMAGE_DEPTH_FLOAT_INTERVAL) {
+        icetRaiseError(ICET_INVALID_OPERATION, "%s: DEPTH_FLOAT_INTERVAL is"
+                       " a depth format of layered images; classic images"
+                       " have DEPTH_FLOAT or DEPTH_NONE.", who);
+        return ICET_FALSE;
+    }
+    return ICET_TRUE;
+}
+
 /* Checks that apply to both frame calls; nothing is changed on failure. */
 static IceTBoolean frame_allowed(const char *who)
 {
@@ -296,6 +312,10 @@ icetDrawFrame(const IceTDouble *projection_matrix,
         icetRaiseError(ICET_INVALID_OPERATION, "Drawing function not set.");
         ok = ICET_FALSE;
     }
+    if (ok && icetTileLayeredCallback() == NULL
+        && !classic_depth_format("icetDrawFrame")) {
+        ok = ICET_FALSE;
+    }
     if (ok && !icetFrameLayeredDrawAllowed()) ok = ICET_FALSE;
     if (!frame_agree(ok, "icetDrawFrame")) return icetImageNull();
     begin_frame(projection_matrix, modelview_matrix, background_color);
@@ -349,6 +369,9 @@ IceTImage icetFrameComposite(const IceTFrameBuffers *buffers,
     ok = frame_allowed(who);
     icetGetEnumv(ICET_COLOR_FORMAT, &cformat);
     icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
+    if (ok && buffers->layers < 0 && !classic_depth_format(who)) {
+        ok = ICET_FALSE;
+    }
     if (ok && buffers->layers < 0
         && ((cformat != ICET_IMAGE_COLOR_NONE && buffers->color == NULL)
             || (dformat != ICET_IMAGE_DEPTH_NONE && buffers->depth == NULL))) {

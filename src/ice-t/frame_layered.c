@@ -38,16 +38,25 @@ void icetLayeredDrawCallback(IceTLayeredDrawCallbackType callback)
  * images; raises ICET_INVALID_OPERATION naming who if not. */
 static IceTBoolean layered_settings_valid(const char *who)
 {
-    IceTEnum formats[2] = { 0, 0 }, strategy = 0;
+    IceTEnum formats[2] = { 0, 0 }, strategy = 0, mode = 0;
     icetGetEnumv(ICET_COLOR_FORMAT, &formats[0]);
     icetGetEnumv(ICET_DEPTH_FORMAT, &formats[1]);
     icetGetEnumv(ICET_STRATEGY, &strategy);
+    icetGetEnumv(ICET_COMPOSITE_MODE, &mode);
     if ((formats[0] != ICET_IMAGE_COLOR_RGBA_UBYTE
          && formats[0] != ICET_IMAGE_COLOR_RGBA_FLOAT)
-        || formats[1] != ICET_IMAGE_DEPTH_FLOAT) {
+        || (formats[1] != ICET_IMAGE_DEPTH_FLOAT
+            && formats[1] != ICET_IMAGE_DEPTH_FLOAT_INTERVAL)) {
         icetRaiseError(ICET_INVALID_OPERATION, "%s: layered images need"
                        " colour RGBA_UBYTE or RGBA_FLOAT and depth"
-                       " DEPTH_FLOAT.", who);
+                       " DEPTH_FLOAT or DEPTH_FLOAT_INTERVAL.", who);
+        return ICET_FALSE;
+    }
+    if (formats[1] == ICET_IMAGE_DEPTH_FLOAT_INTERVAL
+        && mode != ICET_COMPOSITE_MODE_BLEND) {
+        icetRaiseError(ICET_INVALID_OPERATION, "%s: DEPTH_FLOAT_INTERVAL"
+                       " (early blending) needs BLEND compositing; Z_BUFFER"
+                       " takes DEPTH_FLOAT.", who);
         return ICET_FALSE;
     }
     if (icetStrategySupportsLayeredImages(strategy) != ICET_TRUE) {
@@ -78,28 +87,52 @@ void icetFrameLayeredDrawBegin(void)
     }
 }
 
+/* Whether the state's layered images carry intervals (early blending). */
+static IceTBoolean frame_has_intervals(void)
+{
+    IceTEnum dformat = 0;
+    icetGetEnumv(ICET_DEPTH_FORMAT, &dformat);
+    return dformat == ICET_IMAGE_DEPTH_FLOAT_INTERVAL;
+}
+
+/* The findings of the merges, which may be on any rank, told to every rank
+ * (one allgather into buf, sized for the ranks): a cut list
+ * (ICET_LAYER_COUNT_T too narrow) and overlapping intervals. */
+static void report_findings(IceTInt *buf, const char *who)
+{
+    IceTInt ranks = 1, mine = 0, any = 0, i;
+    icetGetIntegerv(ICET_NUM_PROCESSES, &ranks);
+    if (icetLayeredOverflowed()) mine |= 1;
+    if (icetLayeredOverlapped()) mine |= 2;
+    icetCommAllgather(&mine, 1, ICET_INT, buf);
+    for (i = 0; i < ranks; i++) any |= buf[i];
+    if (any & 1) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: a pixel collected more"
+                       " fragments than IceTLayerCount holds (%d); it"
+                       " keeps its front-most ones.  Configure with a"
+                       " wider ICET_LAYER_COUNT_T.", who,
+                       (int)ICET_LAYER_COUNT_MAX);
+    }
+    if (any & 2) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: fragments of different"
+                       " ranks overlap in depth (a front depth before"
+                       " another fragment's back); intervals of a domain"
+                       " decomposition never do.  They were not blended"
+                       " early.", who);
+    }
+}
+
 void icetFrameLayeredDrawEnd(void)
 {
-    IceTInt flag, ranks = 1, i;
+    IceTInt ranks = 1;
     IceTInt *flags;
-    IceTBoolean any = ICET_FALSE;
     if (icetTileLayeredCallback() == NULL) return;
     /* Layer counts are known only once drawn: always ask everyone. */
     icetGetIntegerv(ICET_NUM_PROCESSES, &ranks);
     flags = icetGetStateBuffer(LAYERED_COUNTS_BUF,
                     (IceTSizeType)(sizeof(IceTInt)*(size_t)ranks));
     if (flags == NULL) return;
-    flag = icetLayeredOverflowed() ? 1 : 0;
-    icetCommAllgather(&flag, 1, ICET_INT, flags);
-    for (i = 0; i < ranks; i++) {
-        if (flags[i]) any = ICET_TRUE;
-    }
-    if (any) {
-        icetRaiseError(ICET_INVALID_VALUE, "icetDrawFrame: a pixel collected"
-                       " more fragments than IceTLayerCount holds (%d); it"
-                       " keeps its front-most ones.  Configure with a wider"
-                       " ICET_LAYER_COUNT_T.", (int)ICET_LAYER_COUNT_MAX);
-    }
+    report_findings(flags, "icetDrawFrame");
 }
 
 /* What this rank brings: its layer count, or -1 if its arguments are bad
@@ -175,21 +208,9 @@ static IceTImage composite_layered(const IceTVoid *color_buffer,
                                background_color, who);
     icetLayeredSetOverflowCheck(ICET_TRUE);
 
-    if (may_overflow) {
-        /* The pixel that overflowed may be on any rank; all report it. */
-        IceTInt flag = icetLayeredOverflowed() ? 1 : 0;
-        IceTBoolean any = ICET_FALSE;
-        icetCommAllgather(&flag, 1, ICET_INT, counts);
-        for (i = 0; i < ranks; i++) {
-            if (counts[i]) any = ICET_TRUE;
-        }
-        if (any) {
-            icetRaiseError(ICET_INVALID_VALUE, "%s: a pixel collected more"
-                           " fragments than IceTLayerCount holds (%d); it"
-                           " keeps its front-most ones.  Configure with a"
-                           " wider ICET_LAYER_COUNT_T.", who,
-                           (int)ICET_LAYER_COUNT_MAX);
-        }
+    if (may_overflow || frame_has_intervals()) {
+        /* What a merge found may be on any rank; all report it. */
+        report_findings(counts, who);
     }
     return image;
 }

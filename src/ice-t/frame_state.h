@@ -23,6 +23,7 @@ typedef struct {
     IceTBoolean in_callback;      /* the draw callback runs */
     /* Findings of the layers below, read by the frame at its end. */
     IceTBoolean overflowed;       /* a merge cut a list to the maximum */
+    IceTBoolean overlapped;       /* a merge met overlapping intervals */
 } IceTFrameState;
 
 /* The current context's frame facts, or NULL without a context (readers

@@ -35,6 +35,11 @@ void icetImageStateFormats(IceTEnum *color_format, IceTEnum *depth_format)
 {
     icetGetEnumv(ICET_COLOR_FORMAT, color_format);
     icetGetEnumv(ICET_DEPTH_FORMAT, depth_format);
+    /* A classic pixel has one depth: the front one of a layered frame's
+     * intervals. */
+    if (*depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL) {
+        *depth_format = ICET_IMAGE_DEPTH_FLOAT;
+    }
     check_formats(color_format, depth_format);
 }
 

@@ -27,11 +27,22 @@ static void valid_formats(IceTEnum *color_format, IceTEnum *depth_format)
                        (unsigned)*color_format);
         *color_format = ICET_IMAGE_COLOR_NONE;
     }
-    if (!icetDepthFormatValid(*depth_format)) {
+    if (!icetLayeredDepthFormatValid(*depth_format)) {
         icetRaiseError(ICET_INVALID_ENUM, "Invalid depth format 0x%X.",
                        (unsigned)*depth_format);
         *depth_format = ICET_IMAGE_DEPTH_NONE;
     }
+}
+
+/* The state's formats as layered images take them: the depth format may
+ * also be DEPTH_FLOAT_INTERVAL (icetImageStateFormats gives classic images
+ * DEPTH_FLOAT for it). */
+static void layered_state_formats(IceTEnum *color_format,
+                                  IceTEnum *depth_format)
+{
+    icetGetEnumv(ICET_COLOR_FORMAT, color_format);
+    icetGetEnumv(ICET_DEPTH_FORMAT, depth_format);
+    valid_formats(color_format, depth_format);
 }
 
 /* ---- Layered (full) images ---------------------------------------------- */
@@ -53,7 +64,7 @@ icetLayeredImageBufferSizeType(IceTEnum color_format,
     bytes = ICET_IMAGE_HEADER_BYTES + ICET_LAYER_COUNT_BYTES
           + (IceTInt64)width*height*(IceTInt64)num_layers
             *(icetColorFormatBytes(color_format)
-              + icetDepthFormatBytes(depth_format));
+              + icetLayeredDepthBytes(depth_format));
     if (bytes > SIZE_TYPE_MAX) {
         icetRaiseError(ICET_INVALID_VALUE, "A layered image of %dx%dx%d does"
                        " not fit in IceTSizeType.", (int)width, (int)height,
@@ -68,7 +79,7 @@ icetLayeredImageBufferSize(IceTSizeType width, IceTSizeType height,
                            IceTLayerCount num_layers)
 {
     IceTEnum color_format, depth_format;
-    icetImageStateFormats(&color_format, &depth_format);
+    layered_state_formats(&color_format, &depth_format);
     return icetLayeredImageBufferSizeType(color_format, depth_format, width,
                                           height, num_layers);
 }
@@ -103,7 +114,7 @@ icetLayeredImagePointerAssignBuffer(IceTVoid *buffer,
                        (int)num_layers);
         return image;
     }
-    icetImageStateFormats(&color_format, &depth_format);
+    layered_state_formats(&color_format, &depth_format);
     /* Buffers are read only where layers exist. */
     if (num_layers > 0
         && ((color_format != ICET_IMAGE_COLOR_NONE && color_buffer == NULL)
@@ -201,7 +212,9 @@ icetSparseLayeredImageBufferSizeType(IceTEnum color_format,
     }
     n = (IceTInt64)width*height;
     pixel = ICET_LAYER_COUNT_BYTES
-          + (IceTInt64)num_layers*icetLayeredFragmentBytes(color_format);
+          + (IceTInt64)num_layers*icetLayeredFragmentBytes(
+                                  color_format,
+                                  icetLayeredSparseDepthFormat(depth_format));
     bytes = ICET_SPARSE_LAYERED_CLEARED_BYTES + n*pixel;
     /* Alternating single pixels cost a run header every two pixels. */
     if (pixel < ICET_LAYERED_RUN_HEADER_BYTES) {
@@ -221,7 +234,7 @@ icetSparseLayeredImageBufferSize(IceTSizeType width, IceTSizeType height,
                                  IceTLayerCount num_layers)
 {
     IceTEnum formats[2];
-    icetImageStateFormats(&formats[0], &formats[1]);
+    layered_state_formats(&formats[0], &formats[1]);
     return icetSparseLayeredImageBufferSizeType(formats[0], formats[1],
                                                 width, height, num_layers);
 }
@@ -243,12 +256,13 @@ icetSparseLayeredImageAssignBuffer(IceTVoid *buffer,
                        (int)width, (int)height);
         return image;
     }
-    icetImageStateFormats(&color_format, &depth_format);
+    layered_state_formats(&color_format, &depth_format);
     header[ICET_IMAGE_MAGIC_NUM_INDEX] =
         (IceTInt)ICET_SPARSE_LAYERED_IMAGE_MAGIC_NUM;
     header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
-    /* Every fragment carries its depth. */
-    header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)ICET_IMAGE_DEPTH_FLOAT;
+    /* Every fragment carries its depth (or its two). */
+    header[ICET_IMAGE_DEPTH_FORMAT_INDEX] =
+        (IceTInt)icetLayeredSparseDepthFormat(depth_format);
     header[ICET_IMAGE_WIDTH_INDEX] = width;
     header[ICET_IMAGE_HEIGHT_INDEX] = height;
     header[ICET_IMAGE_MAX_NUM_PIXELS_INDEX] = width*height;
@@ -268,26 +282,6 @@ icetGetStateBufferSparseLayeredImage(IceTEnum pname,
     if (bytes <= 0) return icetSparseImageNull();
     return icetSparseLayeredImageAssignBuffer(
         icetGetStateBuffer(pname, bytes), width, height);
-}
-
-IceTSparseImage icetSparseLayeredImageInBuffer(IceTEnum pname,
-                                               IceTEnum color_format,
-                                               IceTSizeType width,
-                                               IceTSizeType height,
-                                               IceTSizeType bytes)
-{
-    IceTSparseImage image;
-    IceTInt *header;
-    if (bytes < ICET_SPARSE_LAYERED_CLEARED_BYTES) {
-        bytes = ICET_SPARSE_LAYERED_CLEARED_BYTES;
-    }
-    image = icetSparseLayeredImageAssignBuffer(
-        icetGetStateBuffer(pname, bytes), width, height);
-    header = icetSparseImageHeader(image);
-    if (header != NULL) {
-        header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
-    }
-    return image;
 }
 
 IceTBoolean
@@ -318,6 +312,8 @@ IceTBoolean icetSparseLayeredImageUsable(const IceTSparseImage image,
         || header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] < ICET_IMAGE_HEADER_BYTES
         || !icetColorFormatValid(
                (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX])
+        || icetLayeredDepthBytes(
+               (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]) == 0
         || header[ICET_IMAGE_WIDTH_INDEX] < 0
         || header[ICET_IMAGE_HEIGHT_INDEX] < 0
         || (IceTInt64)header[ICET_IMAGE_WIDTH_INDEX]
@@ -331,6 +327,7 @@ IceTBoolean icetSparseLayeredImageUsable(const IceTSparseImage image,
 
 IceTBoolean icetSparseLayeredPrepareOutput(IceTSparseImage out,
                                            IceTEnum color_format,
+                                           IceTEnum depth_format,
                                            IceTSizeType width,
                                            IceTSizeType height,
                                            const char *who)
@@ -347,7 +344,8 @@ IceTBoolean icetSparseLayeredPrepareOutput(IceTSparseImage out,
         return ICET_FALSE;
     }
     header[ICET_IMAGE_COLOR_FORMAT_INDEX] = (IceTInt)color_format;
-    header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = (IceTInt)ICET_IMAGE_DEPTH_FLOAT;
+    header[ICET_IMAGE_DEPTH_FORMAT_INDEX] =
+        (IceTInt)icetLayeredSparseDepthFormat(depth_format);
     header[ICET_IMAGE_WIDTH_INDEX] = width;
     header[ICET_IMAGE_HEIGHT_INDEX] = height;
     return ICET_TRUE;

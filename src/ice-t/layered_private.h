@@ -11,7 +11,12 @@
  *   run      := u32 inactive, u32 active, u32 active_fragments,
  *               active * (IceTLayerCount n, n * fragment)
  *   fragment := colour bytes, 4-byte float depth     (nothing aligned)
- * The header's depth format is always DEPTH_FLOAT: every fragment has one.
+ * The header's depth format is DEPTH_FLOAT (every fragment has a depth)
+ * or DEPTH_FLOAT_INTERVAL, whose fragments carry two floats, the front
+ * (entry) depth and then the back (exit) depth:
+ *   fragment := colour bytes, float front, float back
+ * Everything that orders fragments reads the float right after the
+ * colour, which is the front depth in both.
  */
 
 #ifndef ICET_LAYERED_PRIVATE_H
@@ -100,10 +105,36 @@ static inline void icetLayeredSkipRecords(const IceTSparseCursor *c,
     *frags = f;
 }
 
-/* Bytes of one fragment of a sparse layered image of this colour format. */
-static inline IceTSizeType icetLayeredFragmentBytes(IceTEnum color_format)
+/* Depth bytes of a layered fragment: 4 (DEPTH_FLOAT), 8 (front and back,
+ * DEPTH_FLOAT_INTERVAL), 0 for any other format. */
+static inline IceTSizeType icetLayeredDepthBytes(IceTEnum depth_format)
 {
-    return icetColorFormatBytes(color_format) + 4;
+    switch (depth_format) {
+      case ICET_IMAGE_DEPTH_FLOAT:          return 4;
+      case ICET_IMAGE_DEPTH_FLOAT_INTERVAL: return 8;
+      default:                              return 0;
+    }
+}
+static inline IceTBoolean icetLayeredDepthFormatValid(IceTEnum depth_format)
+{
+    return icetLayeredDepthBytes(depth_format) > 0
+        || depth_format == ICET_IMAGE_DEPTH_NONE;
+}
+
+/* Bytes of one fragment of a sparse layered image of these formats. */
+static inline IceTSizeType icetLayeredFragmentBytes(IceTEnum color_format,
+                                                    IceTEnum depth_format)
+{
+    return icetColorFormatBytes(color_format)
+         + icetLayeredDepthBytes(depth_format);
+}
+
+/* The depth format of the sparse layered images a frame in these state
+ * formats makes: the input's own when it has two depths, else one. */
+static inline IceTEnum icetLayeredSparseDepthFormat(IceTEnum depth_format)
+{
+    return depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL
+         ? ICET_IMAGE_DEPTH_FLOAT_INTERVAL : ICET_IMAGE_DEPTH_FLOAT;
 }
 
 static inline IceTBoolean icetSparseImageHeaderIsLayered(const IceTInt *h)
@@ -125,17 +156,11 @@ IceTBoolean icetSparseLayeredImageUsable(const IceTSparseImage image,
  * size of the result to be written.  ICET_FALSE after raising. */
 IceTBoolean icetSparseLayeredPrepareOutput(IceTSparseImage out,
                                            IceTEnum color_format,
+                                           IceTEnum depth_format,
                                            IceTSizeType width,
                                            IceTSizeType height,
                                            const char *who);
 
-/* A layered sparse image of width x height in state buffer pname holding
- * at least bytes bytes (cleared).  Null image after an error. */
-IceTSparseImage icetSparseLayeredImageInBuffer(IceTEnum pname,
-                                               IceTEnum color_format,
-                                               IceTSizeType width,
-                                               IceTSizeType height,
-                                               IceTSizeType bytes);
 
 /* Checks the runs of a received layered image (counts included). */
 IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
@@ -148,6 +173,7 @@ IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
  * background into color_out; depth_out (may be NULL) gets the front-most
  * depth, 1 for empty pixels.  Returns the pixels decoded. */
 IceTSizeType icetDecodeLayered(IceTEnum color_format,
+                               IceTEnum depth_format,
                                const IceTByte *runs,
                                const IceTByte *runs_end,
                                IceTSizeType num_pixels,
@@ -178,6 +204,7 @@ IceTInt64 icetBlendedImageBound64(IceTInt64 num_pixels,
 IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
                                             IceTSparseCursor *back,
                                             IceTEnum color_format,
+                                            IceTEnum depth_format,
                                             IceTSizeType width,
                                             IceTSizeType height,
                                             IceTEnum buffer_pname,
@@ -201,22 +228,78 @@ IceTBoolean icetLayeredOverflowed(void);
  * turns the test off for its duration, so no per-pixel check is paid. */
 void icetLayeredSetOverflowCheck(IceTBoolean check);
 
-/* The order of fragments in a merged list: nearer depth first (-0 == +0);
- * equal depths by their colour bytes (memcmp, smaller first), then -0
- * before +0.  Fragments it does not order are identical byte for byte, so
- * a merge by this rule gives the same bytes whatever the order of its
- * inputs.  a and b point to fragments (colour, then depth). */
+/* The order of fragments in a merged list: nearer (front) depth first
+ * (-0 == +0); with two depths a frame (depth_bytes 8), equal fronts by the
+ * nearer back; then by their colour bytes (memcmp, smaller first), then
+ * -0 before +0.  Fragments it does not order are identical byte for byte,
+ * so a merge by this rule gives the same bytes whatever the order of its
+ * inputs.  a and b point to fragments (colour, then depth or depths). */
 ICET_ALWAYS_INLINE int icetFragmentBefore(const IceTByte *a,
                                           const IceTByte *b,
-                                          IceTSizeType color_bytes)
+                                          IceTSizeType color_bytes,
+                                          const IceTSizeType depth_bytes)
 {
     const IceTFloat da = icetLoadF32(a + color_bytes);
     const IceTFloat db = icetLoadF32(b + color_bytes);
     int c;
     if (da != db) return da < db;
+    if (depth_bytes == 8) {
+        const IceTFloat ba = icetLoadF32(a + color_bytes + 4);
+        const IceTFloat bb = icetLoadF32(b + color_bytes + 4);
+        if (ba != bb) return ba < bb;
+    }
     c = color_bytes > 0 ? memcmp(a, b, (size_t)color_bytes) : 0;
     if (c != 0) return c < 0;
     return signbit(da) && !signbit(db);
+}
+
+/* A float in [0, 1] as a byte, rounded to nearest (NaN and below 0 give
+ * 0, above 1 gives 255). */
+static inline IceTUByte icetLayeredToUByte(IceTFloat v)
+{
+    const IceTFloat scaled = v*255.0f + 0.5f;
+    if (!(scaled > 0.0f)) return 0;
+    if (scaled >= 255.0f) return 255;
+    return (IceTUByte)scaled;
+}
+
+/* Early blending (doc/layered.md): fragment b follows fragment a in a
+ * pixel's list and starts exactly where a ends.  b is blended behind a,
+ * into a: a's colour becomes a over b (c = ca + (1 - aa)*cb per channel,
+ * in float; bytes are widened as v/255 and rounded to nearest once), its
+ * back depth b's back; its front stays. */
+ICET_ALWAYS_INLINE void icetFragmentAbsorb(IceTByte *a,
+                                           const IceTByte *b,
+                                           const IceTSizeType color_bytes)
+{
+    IceTFloat x[4], y[4], keep;
+    int i;
+    if (color_bytes == 16) {
+        memcpy(x, a, 16);
+        memcpy(y, b, 16);
+    } else {
+        for (i = 0; i < 4; i++) {
+            x[i] = (IceTFloat)a[i]/255.0f;
+            y[i] = (IceTFloat)b[i]/255.0f;
+        }
+    }
+    keep = 1.0f - x[3];
+    for (i = 0; i < 4; i++) x[i] = x[i] + keep*y[i];
+    if (color_bytes == 16) {
+        memcpy(a, x, 16);
+    } else {
+        for (i = 0; i < 4; i++) a[i] = icetLayeredToUByte(x[i]);
+    }
+    memcpy(a + color_bytes + 4, b + color_bytes + 4, 4);
+}
+
+/* Whether fragment b, next after a in a list of intervals, meets a (its
+ * front is a's back; -0 == +0, NaN meets nothing). */
+ICET_ALWAYS_INLINE int icetFragmentsMeet(const IceTByte *a,
+                                         const IceTByte *b,
+                                         IceTSizeType color_bytes)
+{
+    return icetLoadF32(a + color_bytes + 4) == icetLoadF32(b + color_bytes);
 }
 
 /* Puts the fragments of every pixel of the runs in the order above (the
@@ -224,5 +307,9 @@ ICET_ALWAYS_INLINE int icetFragmentBefore(const IceTByte *a,
  * sorted by depth, so only ties move). */
 void icetLayeredCanonicalize(IceTByte *runs, const IceTByte *end,
                              IceTSizeType color_bytes);
+
+/* Overlapping intervals met in a merge (composite.c): noted in the frame
+ * state, cleared at the start of a layered frame and read at its end. */
+IceTBoolean icetLayeredOverlapped(void);
 
 #endif /* ICET_LAYERED_PRIVATE_H */

@@ -281,11 +281,12 @@ static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
     IceTSparseImage image = icetSparseImageNull();
     const IceTEnum color_format =
         (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
+    const IceTEnum depth_format =
+        (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
     const IceTInt64 used = header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX];
     IceTInt64 num_pixels;
     if (!icetColorFormatValid(color_format)
-        || header[ICET_IMAGE_DEPTH_FORMAT_INDEX]
-               != (IceTInt)ICET_IMAGE_DEPTH_FLOAT
+        || icetLayeredDepthBytes(depth_format) == 0
         || !dimensions_valid(header[ICET_IMAGE_WIDTH_INDEX],
                              header[ICET_IMAGE_HEIGHT_INDEX])
         || used < ICET_IMAGE_HEADER_BYTES) {
@@ -298,7 +299,7 @@ static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
     if (!icetSparseLayeredRunsValid(
             (const IceTByte *)buffer + ICET_IMAGE_HEADER_BYTES,
             used - ICET_IMAGE_HEADER_BYTES, num_pixels,
-            icetLayeredFragmentBytes(color_format))) {
+            icetLayeredFragmentBytes(color_format, depth_format))) {
         icetRaiseError(ICET_INVALID_VALUE,
                        "Received sparse layered image of %lld bytes is"
                        " inconsistent with its %lld pixels.",

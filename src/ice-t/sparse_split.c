@@ -48,7 +48,7 @@ static void icetSparseInputInit(IceTSparseInput *in, const IceTSparseImage image
     in->depth_format = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
     in->layered = icetSparseImageHeaderIsLayered(header);
     in->record_bytes = in->layered
-        ? icetLayeredFragmentBytes(in->color_format)
+        ? icetLayeredFragmentBytes(in->color_format, in->depth_format)
         : icetSparseRecordBytes(in->color_format, in->depth_format);
 }
 
@@ -96,7 +96,8 @@ static IceTBoolean icetPrepareLike(const IceTSparseInput *in,
         return ICET_FALSE;
     }
     if (in->layered) {
-        return icetSparseLayeredPrepareOutput(out, in->color_format, width,
+        return icetSparseLayeredPrepareOutput(out, in->color_format,
+                                              in->depth_format, width,
                                               height, who);
     }
     return icetSparseImagePrepareOutput(out, in->color_format,

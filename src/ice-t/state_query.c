@@ -307,6 +307,7 @@ icetSetDepthFormat(IceTEnum depth_format)
     if (refuse_while_drawing("icetSetDepthFormat")) return;
     switch (depth_format) {
     case ICET_IMAGE_DEPTH_FLOAT:
+    case ICET_IMAGE_DEPTH_FLOAT_INTERVAL:   /* layered frames only */
     case ICET_IMAGE_DEPTH_NONE:
         icetStateSetInteger(ICET_DEPTH_FORMAT, (IceTInt)depth_format);
         break;

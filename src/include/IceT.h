@@ -186,6 +186,13 @@ typedef IceTInt (*IceTLayeredDrawCallbackType)(
 /* Depth formats of images */
 #define ICET_IMAGE_DEPTH_FLOAT                        ((IceTEnum)0xD001)
 #define ICET_IMAGE_DEPTH_NONE                         ((IceTEnum)0xD000)
+/* Layered extension (doc/layered.md, "Early blending"): each fragment has
+ * two floats, the depth where its ray enters the fragment's piece of the
+ * volume and where it leaves it (front <= back); element p*L + l of the
+ * depth buffer is the pair {front, back}.  Fragments that meet exactly are
+ * blended while compositing.  Layered images only: a classic image made
+ * from this state has DEPTH_FLOAT (a pixel's front depth). */
+#define ICET_IMAGE_DEPTH_FLOAT_INTERVAL               ((IceTEnum)0xD0F2)
 
 /* Multi-tile strategies */
 #define ICET_STRATEGY_DIRECT                          ((IceTEnum)0x6001)

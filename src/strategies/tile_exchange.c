@@ -164,6 +164,14 @@ static IceTBoolean header_fits(const IceTVoid *buffer,
     memcpy(header, buffer, sizeof(header));
     icetGetEnumv(ICET_COLOR_FORMAT, &color_format); /* of this frame */
     icetGetEnumv(ICET_DEPTH_FORMAT, &depth_format);  /* of this frame */
+    if (magic == ICET_SPARSE_IMAGE_MAGIC_NUM) {
+        /* Classic images of a frame of intervals keep the front depth. */
+        if (depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL) {
+            depth_format = ICET_IMAGE_DEPTH_FLOAT;
+        }
+    } else {
+        depth_format = icetLayeredSparseDepthFormat(depth_format);
+    }
     return header[ICET_IMAGE_MAGIC_NUM_INDEX] == magic
         && (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX] == color_format
         && (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX] == depth_format
