@@ -168,7 +168,10 @@ icetImageGetDepthConstVoid(const IceTImage image,
                            IceTSizeType *pixel_size)
 {
     if (pixel_size) {
-        *pixel_size = icetDepthFormatBytes(icetImageGetDepthFormat(image));
+        const IceTEnum format = icetImageGetDepthFormat(image);
+        *pixel_size = icetImageIsLayered(image)
+                    ? icetLayeredDepthBytes(format)
+                    : icetDepthFormatBytes(format);
     }
     if (icetImageIsNull(image)) return NULL;
     return depth_data(image);
@@ -548,7 +551,7 @@ static IceTBoolean header_valid(const IceTInt *header,
 
     if (allow_pointers && magic == ICET_LAYERED_IMAGE_POINTERS_MAGIC_NUM) {
         return icetColorFormatValid(color_format)
-            && icetDepthFormatValid(depth_format)
+            && icetLayeredDepthFormatValid(depth_format)
             && dimensions_valid(width, height)
             && header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX] == -1
             && (buffer_bytes < 0
