@@ -232,6 +232,33 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
                                  depth_out, b);
 }
 
+/* Adds the fragments of the runs [runs, end), records of frag-byte
+ * fragments, to the frame's count of fragments blended
+ * (ICET_LAYER_FRAGMENTS_BLENDED).  Only the run headers are read: a run's
+ * records take active count bytes and its total of fragments. */
+static void icetCountBlended(const IceTByte *runs, const IceTByte *end,
+                             IceTSizeType frag)
+{
+    IceTInt64 total = 0;
+    IceTInt count = 0;
+    while (end - runs >= ICET_LAYERED_RUN_HEADER_BYTES) {
+        const IceTInt64 active = icetLoadU32(runs + 4);
+        const IceTInt64 frags = icetLoadU32(runs + 8);
+        const IceTInt64 section = active == 0 ? 0
+            : active*ICET_LAYER_COUNT_BYTES + frags*frag;
+        runs += ICET_LAYERED_RUN_HEADER_BYTES;
+        if (section > end - runs) break;       /* corrupt: stop counting */
+        if (active > 0) total += frags;
+        runs += section;
+    }
+    if (icetStateGetType(ICET_LAYER_FRAGMENTS_BLENDED) == ICET_INT
+        && icetStateGetNumEntries(ICET_LAYER_FRAGMENTS_BLENDED) >= 1) {
+        total += *icetUnsafeStateGetInteger(ICET_LAYER_FRAGMENTS_BLENDED);
+    }
+    count = total > 0x7FFFFFFF ? 0x7FFFFFFF : (IceTInt)total;
+    icetStateSetInteger(ICET_LAYER_FRAGMENTS_BLENDED, count);
+}
+
 /* ---- Blending into a classic sparse image --------------------------------
  *
  * The output's records are what icetDecodeLayered would write for a
@@ -483,6 +510,12 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
     if (icetSparseImageHeader(out) == NULL) return out;
 
     icetLayeredReadBackground(color_format, &bg);
+    icetCountBlended(icetSparseImageRunsConst(layered),
+                     (const IceTByte *)header
+                         + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
+                     icetLayeredFragmentBytes(
+                         color_format,
+                         (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]));
     icetTimingBlendBegin();
     end = icetBlendRunsAny(icetSparseImageRunsConst(layered),
                            (const IceTByte *)header
@@ -731,6 +764,8 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     is_float = icetColorFormatBytes(color_format) == 16;
     with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
     runs = icetSparseImageRuns(out);
+    icetCountBlended(front->pos, front->end, front->unit);
+    icetCountBlended(back->pos, back->end, back->unit);
     icetTimingLayerMergeBegin();
     n = width*height;
     switch ((depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL ? 4 : 0)

@@ -56,6 +56,7 @@ icetStateResetTiming(void)
         icetStateSetDouble(accumulated_times[i], 0.0);
     }
     icetStateSetIntegerv(ICET_BYTES_SENT, 1, &no_bytes);
+    icetStateSetIntegerv(ICET_LAYER_FRAGMENTS_BLENDED, 1, &no_bytes);
 }
 
 static void

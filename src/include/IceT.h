@@ -310,6 +310,9 @@ typedef IceTInt (*IceTLayeredDrawCallbackType)(
  * ICET_BLEND_TIME as well (a layered frame's ICET_BLEND_TIME is its merges
  * plus its final blend), so this is the merges' share of it. */
 #define ICET_LAYER_MERGE_TIME                         ((IceTEnum)0x00CB)
+/* Layered extension: fragments this rank's final blends took in the last
+ * frame (int; what early blending leaves for the last stage). */
+#define ICET_LAYER_FRAGMENTS_BLENDED                  ((IceTEnum)0x00CC)
 #define ICET_DRAW_START_TIME                          ((IceTEnum)0x00D0)
 #define ICET_DRAW_TIME_ID                             ((IceTEnum)0x00D1)
 #define ICET_SUBFUNC_START_TIME                       ((IceTEnum)0x00D2)
