@@ -298,8 +298,9 @@ ICET_EXPORT void icetClearImageTrueBackground(IceTImage image);
  *     (bytes used -1), the IceTLayerCount at byte 28 padded to a
  *     multiple of the pointer size, then the colour and the depth pointer
  *     (on LP64 at bytes 36 and 44; 52 bytes in all).
- *   - Sparse layered image (magic 0x004D6001, depth format always
- *     DEPTH_FLOAT): runs of
+ *   - Sparse layered image (magic 0x004D6001, depth format DEPTH_FLOAT,
+ *     or DEPTH_FLOAT_INTERVAL whose fragments carry a float front and a
+ *     float back depth after the colour): runs of
  *       u32 inactive_count, u32 active_count, u32 active_fragments,
  *     then per active pixel its IceTLayerCount n and n fragments (colour
  *     bytes, then the float depth), nothing padded.  Fragments are in the
@@ -307,7 +308,8 @@ ICET_EXPORT void icetClearImageTrueBackground(IceTImage image);
  *     colour bytes, then -0 before +0.  A cleared image is the one run
  *     (width*height, 0, 0): 40 bytes.  Example (RGBA_UBYTE, 8-bit counts;
  *     pixels with 0, 2 and 1 fragments): (1,2,3) [1 + 2*8] [1 + 8]
- *     = 28 + 12 + 17 + 9 = 66 bytes.
+ *     = 28 + 12 + 17 + 9 = 66 bytes; with intervals, fragments of 12
+ *     bytes: 28 + 12 + 25 + 13 = 78.
  * The non-Alloc operations on sparse layered images write into buffers
  * the caller sized with icetSparseLayeredImageBufferSize* for at least the
  * input's layer count; the *Alloc ones size state buffers themselves. */
