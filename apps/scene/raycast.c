@@ -248,9 +248,28 @@ static int piece_range(const prepared *pp, const float o[3], const float d[3],
     while (k0 <= k1 && !owns(pp, o, d, (float)k0 * step)) k0++;
     while (k1 >= k0 && !owns(pp, o, d, (float)k1 * step)) k1--;
     if (k0 > k1) return 0;
+    /* The float positions are monotone along the ray, so the owned samples
+     * are one run; make sure it is the whole run even where a slab bound
+     * and a rounded position disagree, so that sample last + 1 is the
+     * first one the box no longer holds. */
+    while (k0 > 0 && owns(pp, o, d, (float)(k0 - 1) * step)) k0--;
+    while (owns(pp, o, d, (float)(k1 + 1) * step)) k1++;
     *first = k0;
     *last = k1;
     return 1;
+}
+
+/* Window depth of sample k of the ray: the one computation that gives both
+ * a fragment's front (its first sample) and its back (the first sample
+ * past its piece), so a back and the next piece's front are the same bits. */
+static float sample_depth(const scene_camera *cam, const float o[3], const float d[3],
+                          float step, long k)
+{
+    const float t = (float)k * step;
+    double p[3];
+    int a;
+    for (a = 0; a < 3; a++) p[a] = (double)(o[a] + t * d[a]);
+    return (float)scene_camera_depth(cam, p);
 }
 
 /* Of first..last, the samples that may lie in the active box: the slab
@@ -386,8 +405,8 @@ static void *run_job(void *arg)
             base = ((size_t)y * cam->width + x) * (size_t)L;
             for (s = 0; s < n && l < L; s++) {
                 const segment *sg = &jb->segs[s];
-                double acc[4], p[3];
-                float *col;
+                double acc[4];
+                float *col, front, back;
                 int a;
                 acc[0] = acc[1] = acc[2] = acc[3] = 0.0;
                 if (sg->mfirst <= sg->mlast)
@@ -396,9 +415,13 @@ static void *run_job(void *arg)
                 if ((float)acc[3] == 0.0f) continue;
                 col = jb->out->color + (base + l) * 4;
                 for (a = 0; a < 4; a++) col[a] = (float)acc[a];
-                for (a = 0; a < 3; a++)
-                    p[a] = (double)(o[a] + ((float)sg->first * jb->tf->step) * d[a]);
-                jb->out->depth[base + l] = (float)scene_camera_depth(cam, p);
+                front = sample_depth(cam, o, d, jb->tf->step, sg->first);
+                /* Exit: the first sample past the piece, wherever the march
+                 * stopped (saturation, inactive slabs). */
+                back = sample_depth(cam, o, d, jb->tf->step, sg->last + 1);
+                if (!(back >= front)) back = front;
+                jb->out->depth[base + l] = front;
+                jb->out->back[base + l] = back;
                 l++;
             }
             jb->fragments += l;
@@ -529,9 +552,11 @@ int scene_render_layered(const scene_domain *dom, const scene_camera *cam,
         if (pixels > ((size_t)-1) / 16 / (size_t)max_layers) goto done;
         slots = pixels * (size_t)max_layers;
         out->color = (float *)calloc(slots * 4, sizeof(float));
-        out->depth = (float *)malloc(slots * sizeof(float));
+        /* back shares depth's allocation (raycast.h). */
+        out->depth = (float *)malloc(2 * slots * sizeof(float));
         if (!out->color || !out->depth) goto done;
-        for (s = 0; s < slots; s++) out->depth[s] = 1.0f;
+        out->back = out->depth + slots;
+        for (s = 0; s < 2 * slots; s++) out->depth[s] = 1.0f;
         out->num_layers = max_layers;
         for (t = 0; t < threads; t++) jobs[t].counting = 0;
         run_pass(jobs, threads);
@@ -560,8 +585,47 @@ void scene_layered_free(scene_layered *img)
 {
     if (!img) return;
     free(img->color);
-    free(img->depth);
+    free(img->depth);             /* back lives in the same block */
     memset(img, 0, sizeof(*img));
+}
+
+int scene_layered_alloc(scene_layered *img, int width, int height, int num_layers,
+                        int with_back)
+{
+    size_t slots, s, nd;
+    if (!img) return -1;
+    memset(img, 0, sizeof(*img));
+    if (width < 1 || height < 1 || num_layers < 0) return -1;
+    img->width = width;
+    img->height = height;
+    if (num_layers == 0) return 0;
+    slots = (size_t)width * (size_t)height;
+    if (slots > ((size_t)-1) / 16 / (size_t)num_layers) return -1;
+    slots *= (size_t)num_layers;
+    nd = with_back ? 2 * slots : slots;
+    img->color = (float *)calloc(slots * 4, sizeof(float));
+    img->depth = (float *)malloc(nd * sizeof(float));
+    if (!img->color || !img->depth) {
+        scene_layered_free(img);
+        return -1;
+    }
+    for (s = 0; s < nd; s++) img->depth[s] = 1.0f;
+    if (with_back) img->back = img->depth + slots;
+    img->num_layers = num_layers;
+    return 0;
+}
+
+int scene_layered_intervals(const scene_layered *img, float *out)
+{
+    size_t s, slots;
+    if (!img || !out || img->num_layers < 0) return -1;
+    slots = (size_t)img->width * (size_t)img->height * (size_t)img->num_layers;
+    if (slots > 0 && (!img->depth || !img->back)) return -1;
+    for (s = 0; s < slots; s++) {
+        out[2 * s] = img->depth[s];
+        out[2 * s + 1] = img->back[s];
+    }
+    return 0;
 }
 
 void scene_layered_flatten(const scene_layered *img, float *rgba, float *depth)

@@ -20,12 +20,25 @@
  * point.  Samples of different pieces are disjoint, so the fragments of
  * one ray have strictly increasing depths, whichever ranks they come from.
  *
+ * Exit depth (`back`): the window depth, computed by the same float
+ * operations, of the first sample index past the piece - the first sample
+ * of the ray that the piece's half-open box no longer holds - whether or
+ * not the march got there (a saturated ray stops early, inactive slabs are
+ * skipped).  So a fragment's back is bitwise the front of the fragment of
+ * the piece that takes that sample, whichever rank renders it: the two
+ * meet exactly (IceT's ICET_IMAGE_DEPTH_FLOAT_INTERVAL blends them at
+ * once).  front <= back, both in [0, 1] (clamped as camera.h says); a
+ * fragment followed by a piece that gave the ray no opacity, or by no
+ * piece, leaves a gap (back < the next front).
+ *
  * Layered image (IceT's layered buffers): num_layers = the largest number
  * of the rank's non-empty pieces that any ray crosses (taking at least one
  * sample); colour RGBA float premultiplied at element p*num_layers + l,
- * depth float at p*num_layers + l, pixels p = y*width + x bottom-up.
+ * depth float at p*num_layers + l, exit depth `back` at the same index,
+ * pixels p = y*width + x bottom-up.
  * Active fragments first, front to back; empty slots have colour and alpha
- * exactly 0 and depth 1.  A fragment whose alpha is 0 is not emitted.
+ * exactly 0 and depth and back 1.  A fragment whose alpha is 0 is not
+ * emitted.
  * A rank with nothing to show gets num_layers = 0 and NULL buffers.
  *
  * Cost: pieces empty under the transfer function are dropped before
@@ -79,10 +92,18 @@ int scene_domain_whole(const scene_volume_params *p, scene_domain *out);
 int scene_domain_whole_threads(const scene_volume_params *p, int threads, scene_domain *out);
 void scene_domain_free(scene_domain *dom);
 
+/* `back` is NULL or points INTO depth's allocation (depth + slots, the
+ * block holding 2*slots floats), so scene_layered_free() never frees it
+ * apart: an image built by hand may leave it unset as long as it only
+ * reaches functions that ignore it (everything but the ones saying they
+ * need it).  scene_layered_alloc() makes the block; images from
+ * scene_render_layered, scene_store_read and scene_exr_read_deep have back
+ * whenever their source had exit depths. */
 typedef struct scene_layered {
     int width, height, num_layers;
     float *color;                      /* width*height*num_layers*4 */
-    float *depth;                      /* width*height*num_layers */
+    float *depth;                      /* width*height*num_layers (front) */
+    float *back;                       /* width*height*num_layers (exit), or NULL */
 } scene_layered;
 
 typedef struct scene_render_stats {
@@ -99,6 +120,15 @@ int scene_render_layered(const scene_domain *dom, const scene_camera *cam,
                          const scene_tf *tf, int threads, scene_layered *out,
                          scene_render_stats *stats);
 void scene_layered_free(scene_layered *img);
+/* A zeroed image (colour 0, depths 1) of that size; with_back: with exit
+ * depths in depth's block.  num_layers 0 gives NULL buffers.  0, or -1 on
+ * bad sizes or no memory (then *img is zeroed). */
+int scene_layered_alloc(scene_layered *img, int width, int height, int num_layers,
+                        int with_back);
+/* Interleaves {front, back} per element into out (float[2*W*H*L], element
+ * p*num_layers + l at out[2*(p*num_layers + l)]) - the depth buffer of
+ * IceT's ICET_IMAGE_DEPTH_FLOAT_INTERVAL.  -1 if the image has no back. */
+int scene_layered_intervals(const scene_layered *img, float *out);
 
 /* Blends each pixel's fragments front to back into one premultiplied RGBA
  * float image (what an application hands to classic compositing); depth

@@ -4,7 +4,10 @@
  * EXR); rank 0 gathers all fragments, merges them per pixel by depth,
  * blends back to front in double, compares with a single-rank ground truth
  * render, and does the same for the classic path (per-rank pre-blended
- * images in centroid order).  Writes EXR + PNG images and prints errors.
+ * images in centroid order).  Writes EXR + PNG images and prints errors,
+ * and how the ranks' fragments line up by their intervals [front, back]:
+ * how many consecutive pairs meet exactly (back == next front, across ranks
+ * or within one), leave a gap, or overlap (never, for the ray caster).
  *
  *   mpiexec -n 4 scene_demo [--image WxH] [--volume N|XxYxZ] [--blocks B|XxYxZ]
  *       [--assign diagonal|random|roundrobin|slabs] [--seed S] [--mix F]
@@ -118,6 +121,67 @@ static void write_pair(const char *dir, const char *stem, int w, int h,
     free(p);
 }
 
+/* How the fragments of all ranks line up per pixel, merged by front:
+ * consecutive pairs that meet exactly (back == next front), gaps, and
+ * overlaps (next front < back, which exit depths must never give). */
+typedef struct meet_counts {
+    long long fragments, pixels, pairs, meet_cross, meet_same, gaps, overlaps, bad;
+} meet_counts;
+
+typedef struct frag_span {
+    float front, back;
+    int rank;
+} frag_span;
+
+static int by_front(const void *a, const void *b)
+{
+    const frag_span *x = (const frag_span *)a, *y = (const frag_span *)b;
+    if (x->front != y->front) return x->front < y->front ? -1 : 1;
+    if (x->back != y->back) return x->back < y->back ? -1 : 1;
+    return 0;
+}
+
+static void count_meetings(const scene_layered *all, int size, size_t pixels, meet_counts *m)
+{
+    frag_span *list;
+    size_t p;
+    int r, cap = 0;
+    memset(m, 0, sizeof(*m));
+    for (r = 0; r < size; r++) cap += all[r].num_layers;
+    list = (frag_span *)malloc(sizeof(frag_span) * (size_t)(cap > 0 ? cap : 1));
+    if (!list) return;
+    for (p = 0; p < pixels; p++) {
+        int n = 0, i;
+        for (r = 0; r < size; r++) {
+            const int L = all[r].num_layers;
+            int l;
+            for (l = 0; l < L && all[r].color[(p * L + l) * 4 + 3] != 0.0f; l++) {
+                frag_span *f = &list[n++];
+                f->front = all[r].depth[p * L + l];
+                f->back = all[r].back ? all[r].back[p * L + l] : f->front;
+                f->rank = r;
+                if (!(f->front >= 0.0f && f->front <= f->back && f->back <= 1.0f)) m->bad++;
+            }
+        }
+        if (n == 0) continue;
+        m->pixels++;
+        m->fragments += n;
+        qsort(list, (size_t)n, sizeof(frag_span), by_front);
+        for (i = 0; i + 1 < n; i++) {
+            m->pairs++;
+            if (list[i].back == list[i + 1].front) {
+                if (list[i].rank == list[i + 1].rank) m->meet_same++;
+                else m->meet_cross++;
+            } else if (list[i].back < list[i + 1].front) {
+                m->gaps++;
+            } else {
+                m->overlaps++;
+            }
+        }
+    }
+    free(list);
+}
+
 int main(int argc, char **argv)
 {
     static const float bg3[3] = {0.08f, 0.08f, 0.10f};
@@ -194,6 +258,7 @@ int main(int argc, char **argv)
         if (L > 0) {
             MPI_Send(mine.color, (int)(pixels * L * 4), MPI_FLOAT, 0, 1, MPI_COMM_WORLD);
             MPI_Send(mine.depth, (int)(pixels * L), MPI_FLOAT, 0, 2, MPI_COMM_WORLD);
+            MPI_Send(mine.back, (int)(pixels * L), MPI_FLOAT, 0, 3, MPI_COMM_WORLD);
         }
         MPI_Gather(flat, (int)(pixels * 4), MPI_FLOAT, NULL, 0, MPI_FLOAT, 0, MPI_COMM_WORLD);
     } else {
@@ -214,16 +279,14 @@ int main(int argc, char **argv)
         MPI_Gather(&L, 1, MPI_INT, layers, 1, MPI_INT, 0, MPI_COMM_WORLD);
         all[0] = mine;
         for (r = 1; r < size; r++) {
-            all[r].width = o.width;
-            all[r].height = o.height;
-            all[r].num_layers = layers[r];
+            if (scene_layered_alloc(&all[r], o.width, o.height, layers[r], 1))
+                MPI_Abort(MPI_COMM_WORLD, 1);
             if (layers[r] == 0) continue;
-            all[r].color = (float *)malloc(sizeof(float) * pixels * layers[r] * 4);
-            all[r].depth = (float *)malloc(sizeof(float) * pixels * layers[r]);
-            if (!all[r].color || !all[r].depth) MPI_Abort(MPI_COMM_WORLD, 1);
             MPI_Recv(all[r].color, (int)(pixels * layers[r] * 4), MPI_FLOAT, r, 1,
                      MPI_COMM_WORLD, MPI_STATUS_IGNORE);
             MPI_Recv(all[r].depth, (int)(pixels * layers[r]), MPI_FLOAT, r, 2,
+                     MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            MPI_Recv(all[r].back, (int)(pixels * layers[r]), MPI_FLOAT, r, 3,
                      MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         }
         MPI_Gather(flat, (int)(pixels * 4), MPI_FLOAT, flats, (int)(pixels * 4),
@@ -265,6 +328,14 @@ int main(int argc, char **argv)
         for (r = 0; r < size; r++) printf(" %d", layers[r]);
         printf("\nface contacts between a rank's blocks: %d\n",
                scene_decomp_face_contacts(&dec, -1));
+        {
+            meet_counts m;
+            count_meetings(all, size, pixels, &m);
+            printf("fragments %lld in %lld pixels; consecutive pairs (merged by front) %lld:"
+                   " meet across ranks %lld, meet within a rank %lld, gaps %lld,"
+                   " overlaps %lld, bad intervals %lld\n", m.fragments, m.pixels,
+                   m.pairs, m.meet_cross, m.meet_same, m.gaps, m.overlaps, m.bad);
+        }
         printf("%-10s %12s %12s\n", "composite", "RMSE", "max error");
         printf("%-10s %12.3g %12.3g\n", "layered", lay_rmse, lay_max);
         printf("%-10s %12.3g %12.3g\n", "classic", cls_rmse, cls_max);
