@@ -2,7 +2,8 @@
 # scale-sim.sh - compositing at scale, simulated: the library and
 # tests/smpi/scale_bench built with SimGrid's smpicc (static libraries),
 # run under smpirun on the cluster of tests/smpi/platform/cluster.xml at
-# P = 16, 64, 256 ranks (8 a node), classic and layered compositing,
+# P = 16, 64, 256 ranks (8 a node), classic, layered (late) and early
+# (layered with exit depths, doc/layered.md "Early blending") compositing,
 # radix-k, binary swap and tree, 1920x1080; then the calibration: the same
 # configurations at P = 2 and 4 under smpirun on one node
 # (tests/smpi/platform/one-node.xml) beside real mpiexec runs on this

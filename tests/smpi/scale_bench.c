@@ -3,7 +3,7 @@
  * smpirun (and, for calibration, under a real mpiexec), and the smpi CTest
  * test runs at 16 ranks with every pixel checked.
  *
- *   scale_bench [-s WxH] [-vol N] [-b BLOCKS_PER_RANK] [-modes classic,layered]
+ *   scale_bench [-s WxH] [-vol N] [-b BLOCKS_PER_RANK] [-modes classic,layered,early]
  *       [-si radixk,bswap,tree] [-frames N] [-warmup N] [-check N|all]
  *       [-csv FILE] [-rounds FILE] [-label NAME] [-rpn RANKS_PER_NODE] [-q]
  *
@@ -23,6 +23,9 @@
  *            non-convex domains, checked against that order's reference)
  *   layered  icetCompositeLayeredImage (late blending: fragments merged by
  *            depth through every round, blended after the last one)
+ *   early    the same fragments with their exit depths
+ *            (DEPTH_FLOAT_INTERVAL): fragments of blocks that touch along
+ *            a ray are blended as soon as they meet (doc/layered.md)
  * Both: SEQUENTIAL, one WxH tile on rank 0, RGBA float, transparent
  * background, the single-image strategies of -si.
  *
@@ -33,7 +36,8 @@
  * summed over ranks and its largest value, and the check.  The check
  * (first timed frame): rank 0 compares N pixels sampled over the volume's
  * footprint (`all`: every pixel) with the serial reference in double
- * (workload.h), within (n+1)*2^-22 per channel for a pixel of n fragments.
+ * (workload.h), within (n+1)*2^-22 per channel for a pixel of n fragments
+ * ((2n+1)*2^-22 with early blending, whose blends follow the rounds).
  * Per-round traffic (count_comm.h): the bytes and messages of the last
  * timed frame per message tag (radix-k has one tag per round), summed over
  * ranks, and the largest rank's bytes.
@@ -86,7 +90,8 @@ static const IceTFloat transparent[4] = {0.0f, 0.0f, 0.0f, 0.0f};
 
 typedef struct mode_def {
     const char *name;
-    int layered;                /* depth format FLOAT, no composite order */
+    int layered;                /* layered: no composite order; depth format
+                                   FLOAT (1) or FLOAT_INTERVAL (2) */
     IceTImage (*composite)(const wl_image *img);
     void (*reference)(const wl_scene *s, const int *order, int x, int y,
                       double out[4], int *n);
@@ -100,6 +105,12 @@ static IceTImage composite_classic(const wl_image *img)
 static IceTImage composite_layered(const wl_image *img)
 {
     return icetCompositeLayeredImage(img->color, img->depth, img->layers,
+                                     img->viewport, NULL, NULL, transparent);
+}
+
+static IceTImage composite_early(const wl_image *img)
+{
+    return icetCompositeLayeredImage(img->color, img->interval, img->layers,
                                      img->viewport, NULL, NULL, transparent);
 }
 
@@ -120,7 +131,7 @@ static void reference_layered(const wl_scene *s, const int *order, int x, int y,
 static const mode_def modes[] = {
     {"classic", 0, composite_classic, reference_classic},
     {"layered", 1, composite_layered, reference_layered},
-    /* "early": layered with exact early blending (issue #15) goes here. */
+    {"early", 2, composite_early, reference_layered},
 };
 #define NUM_MODES ((int)(sizeof(modes) / sizeof(modes[0])))
 
@@ -157,7 +168,7 @@ static int parse(int argc, char **argv, options *o)
     o->wl.distance = 1.8;
     o->wl.zoom = 2.0;
     o->wl.seed = 1;
-    o->modes[0] = 0; o->modes[1] = 1; o->num_modes = 2;
+    o->modes[0] = 0; o->modes[1] = 1; o->modes[2] = 2; o->num_modes = 3;
     o->si[0] = 0; o->si[1] = 1; o->si[2] = 2; o->num_si = 3;
     o->frames = 3;
     o->warmup = 1;
@@ -244,6 +255,7 @@ typedef struct result {
     double total[64];           /* per timed frame */
     double phase_sum[T_COUNT];
     double bytes_sum, bytes_max;
+    double last_frags;          /* ICET_LAYER_FRAGMENTS_BLENDED, all ranks */
     int checked, failed, icet_errors;
     double max_err;
 } result;
@@ -304,7 +316,7 @@ static void check_frame(const wl_scene *s, const mode_def *m, const int *order,
             y = fp[1] + (int)((h >> 13) % (uint64_t)(fp[3] - fp[1]));
         }
         m->reference(s, order, x, y, ref, &n);
-        tol = (n + 1) * ldexp(1.0, -22);
+        tol = ((m->layered == 2 ? 2 * n : n) + 1) * ldexp(1.0, -22);
         for (a = 0; a < 4; a++) {
             double e = fabs((double)px[((size_t)y * (size_t)W + (size_t)x) * 4 + (size_t)a] - ref[a]);
             if (!(e <= tol)) {
@@ -333,7 +345,8 @@ static void run_config(const options *o, const wl_scene *s, const wl_image *img,
     memset(r, 0, sizeof(*r));
     icetSingleImageStrategy(si);
     icetSetColorFormat(ICET_IMAGE_COLOR_RGBA_FLOAT);   /* all modes */
-    icetSetDepthFormat(m->layered ? ICET_IMAGE_DEPTH_FLOAT : ICET_IMAGE_DEPTH_NONE);
+    icetSetDepthFormat(m->layered == 2 ? ICET_IMAGE_DEPTH_FLOAT_INTERVAL
+                       : m->layered ? ICET_IMAGE_DEPTH_FLOAT : ICET_IMAGE_DEPTH_NONE);
     if (m->layered) icetDisable(ICET_ORDERED_COMPOSITE);
     else {
         icetEnable(ICET_ORDERED_COMPOSITE);
@@ -341,7 +354,8 @@ static void run_config(const options *o, const wl_scene *s, const wl_image *img,
     }
     for (f = -o->warmup; f < o->frames; f++) {
         IceTImage image;
-        IceTInt bytes = 0;
+        IceTInt bytes = 0, blended = 0;
+        double blended_mine, blended_all = 0.0;
         MPI_Barrier(MPI_COMM_WORLD);
         cc_reset(counts);
         image = m->composite(img);
@@ -351,6 +365,9 @@ static void run_config(const options *o, const wl_scene *s, const wl_image *img,
         mine[T_BYTES] = (double)bytes;
         MPI_Reduce(mine, slowest, T_COUNT, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
         MPI_Reduce(&mine[T_BYTES], &bytes_all, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+        icetGetIntegerv(ICET_LAYER_FRAGMENTS_BLENDED, &blended);
+        blended_mine = (double)blended;
+        MPI_Reduce(&blended_mine, &blended_all, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
         if (f == o->frames - 1) {
             counts_to_bins(counts, my_msgs, my_bytes);
             MPI_Reduce(my_msgs, bins_sum, NUM_BINS, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
@@ -363,6 +380,7 @@ static void run_config(const options *o, const wl_scene *s, const wl_image *img,
         for (k = 0; k < T_COUNT; k++) r->phase_sum[k] += slowest[k];
         r->bytes_sum += bytes_all;
         r->bytes_max += slowest[T_BYTES];
+        r->last_frags += blended_all;
         if (f == 0 && o->check != 0) {
             if (icetImageIsNull(image)) r->failed++;
             else check_frame(s, m, order, image, o->check, r);
@@ -391,7 +409,7 @@ int main(int argc, char **argv)
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     if (parse(argc, argv, &o)) {
         if (rank == 0)
-            fprintf(stderr, "usage: scale_bench [-s WxH] [-vol N] [-b B] [-modes classic,layered]"
+            fprintf(stderr, "usage: scale_bench [-s WxH] [-vol N] [-b B] [-modes classic,layered,early]"
                             " [-si radixk,bswap,tree] [-frames N] [-warmup N] [-check N|all]"
                             " [-csv FILE] [-rounds FILE] [-label NAME] [-rpn N] [-zoom Z] [-q]\n");
         MPI_Finalize();
@@ -464,9 +482,10 @@ int main(int argc, char **argv)
             printf("# %d warm-up + %d timed frames; time = median of the slowest rank's"
                    " ICET_TOTAL_DRAW_TIME; phases = slowest rank, mean; bytes = ICET_BYTES_SENT\n",
                    o.warmup, o.frames);
-            printf("%-6s %-8s %-8s %10s %9s %9s %9s %9s %9s %9s %12s %11s %6s %s\n", "ranks",
+            printf("%-6s %-8s %-8s %10s %9s %9s %9s %9s %9s %9s %12s %11s %10s %6s %s\n", "ranks",
                    "mode", "strategy", "time_ms", "min_ms", "compr_ms", "inter_ms", "blend_ms",
-                   "merge_ms", "coll_ms", "MB_sent_sum", "MB_max_rank", "pssMB", "check");
+                   "merge_ms", "coll_ms", "MB_sent_sum", "MB_max_rank", "last_frags", "pssMB",
+                   "check");
         }
         if (o.csv) {
             FILE *t = fopen(o.csv, "r");
@@ -478,7 +497,8 @@ int main(int argc, char **argv)
                              "blocks_per_rank,grid,fragments,fragments_max_rank,active_px_max_rank,"
                              "viewport_px_max_rank,layers_max,frames,time_ms,time_min_ms,time_max_ms,"
                              "compress_ms,interlace_ms,blend_ms,merge_ms,collect_ms,bytes_sent_sum,"
-                             "bytes_sent_max_rank,checked,failed,max_err,icet_errors\n");
+                             "bytes_sent_max_rank,checked,failed,max_err,icet_errors,"
+                             "last_stage_fragments\n");
         }
         if (o.rounds) {
             FILE *t = fopen(o.rounds, "r");
@@ -524,17 +544,17 @@ int main(int argc, char **argv)
                 else snprintf(chk, sizeof(chk), "%s %d/%d max %.2g",
                               r.failed || r.icet_errors ? "FAIL" : "ok",
                               r.checked - r.failed, r.checked, r.max_err);
-                printf("%-6d %-8s %-8s %10.3f %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %12.2f %11.3f %6.0f %s\n",
+                printf("%-6d %-8s %-8s %10.3f %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %12.2f %11.3f %10.0f %6.0f %s\n",
                        size, m->name, sd->name, 1e3 * median, 1e3 * sorted[0],
                        1e3 * r.phase_sum[T_COMPRESS] / n, 1e3 * r.phase_sum[T_INTERLACE] / n,
                        1e3 * r.phase_sum[T_BLEND] / n, 1e3 * r.phase_sum[T_MERGE] / n,
                        1e3 * r.phase_sum[T_COLLECT] / n, r.bytes_sum / n / 1e6,
-                       r.bytes_max / n / 1e6, pss, chk);
+                       r.bytes_max / n / 1e6, r.last_frags / n, pss, chk);
                 fflush(stdout);
             }
             if (csv) {
                 fprintf(csv, "%s,%d,%d,%s,%s,%d,%d,%d,%d,%dx%dx%d,%lld,%lld,%lld,%.0f,%lld,%d,"
-                             "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.0f,%.0f,%d,%d,%.3g,%d\n",
+                             "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.0f,%.0f,%d,%d,%.3g,%d,%.0f\n",
                         o.label, size, o.rpn, m->name, sd->name, o.wl.width, o.wl.height,
                         o.wl.vol, o.wl.blocks_per_rank, scene.grid[0], scene.grid[1],
                         scene.grid[2], stats_sum[0], stats_max[0], stats_max[1], area_max,
@@ -543,7 +563,7 @@ int main(int argc, char **argv)
                         1e3 * r.phase_sum[T_INTERLACE] / n, 1e3 * r.phase_sum[T_BLEND] / n,
                         1e3 * r.phase_sum[T_MERGE] / n, 1e3 * r.phase_sum[T_COLLECT] / n,
                         r.bytes_sum / n, r.bytes_max / n, r.checked, r.failed, r.max_err,
-                        r.icet_errors);
+                        r.icet_errors, r.last_frags / n);
                 fflush(csv);
             }
             if (rounds) {

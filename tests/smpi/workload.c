@@ -128,11 +128,11 @@ void wl_block_rect(const wl_scene *s, int b, int rect[4])
 }
 
 int wl_block_fragment(const wl_scene *s, int b, int x, int y, float rgba[4],
-                      float *depth)
+                      float *depth, float *back)
 {
     int lo[3], hi[3], a;
     float of[3], df[3];
-    double t0 = 0.0, t1 = 1e300, sigma, alpha, entry[3];
+    double t0 = 0.0, t1 = 1e300, sigma, alpha, entry[3], exit_pt[3];
     scene_decomp_block_box(&s->decomp, b, lo, hi);
     scene_camera_ray(&s->cam, x, y, of, df);
     for (a = 0; a < 3; a++) {
@@ -154,9 +154,14 @@ int wl_block_fragment(const wl_scene *s, int b, int x, int y, float rgba[4],
     for (a = 0; a < 3; a++) {
         rgba[a] = (float)(alpha * (0.2 + 0.8 * unit(s->p.seed, b, 1 + a)));
         entry[a] = (double)of[a] + t0 * (double)df[a];
+        exit_pt[a] = (double)of[a] + t1 * (double)df[a];
     }
     rgba[3] = (float)alpha;
     *depth = (float)scene_camera_depth(&s->cam, entry);
+    if (back) {
+        *back = (float)scene_camera_depth(&s->cam, exit_pt);
+        if (*back < *depth) *back = *depth;   /* rounding of a thin cut */
+    }
     return 1;
 }
 
@@ -230,6 +235,7 @@ void wl_image_free(wl_image *img)
 {
     unmap(img->color, img->color_bytes);
     unmap(img->depth, img->depth_bytes);
+    unmap(img->interval, img->interval_bytes);
     unmap(img->flat, img->flat_bytes);
     memset(img, 0, sizeof(*img));
 }
@@ -267,7 +273,7 @@ int wl_render_rank(const wl_scene *s, int rank, wl_image *img)
         for (y = rects[i][1]; y < rects[i][3]; y++)
             for (x = rects[i][0]; x < rects[i][2]; x++) {
                 float c[4], d;
-                if (wl_block_fragment(s, blocks[i], x, y, c, &d)) {
+                if (wl_block_fragment(s, blocks[i], x, y, c, &d, NULL)) {
                     unsigned char *n = &cnt[(size_t)(y - u[1]) * uw + (size_t)(x - u[0])];
                     if (*n < 255) (*n)++;
                     if (*n > L) L = *n;
@@ -286,8 +292,10 @@ int wl_render_rank(const wl_scene *s, int rank, wl_image *img)
         img->depth_bytes = pixels * (size_t)L * sizeof(float);
         img->color = (float *)map_zero(img->color_bytes);
         img->depth = (float *)map_zero(img->depth_bytes);
+        img->interval_bytes = 2 * img->depth_bytes;
+        img->interval = (float *)map_zero(img->interval_bytes);
     }
-    if (!img->flat || (L > 0 && (!img->color || !img->depth))) {
+    if (!img->flat || (L > 0 && (!img->color || !img->depth || !img->interval))) {
         free(cnt); free(blocks); free(rects);
         wl_image_free(img);
         return -1;
@@ -297,21 +305,26 @@ int wl_render_rank(const wl_scene *s, int rank, wl_image *img)
     for (i = 0; i < nb; i++) {
         for (y = rects[i][1]; y < rects[i][3]; y++)
             for (x = rects[i][0]; x < rects[i][2]; x++) {
-                float c[4], d;
+                float c[4], d, e;
                 size_t p = (size_t)y * (size_t)W + (size_t)x;
                 unsigned char *n;
-                float *pc, *pd;
+                float *pc, *pd, *pi;
                 int k;
-                if (!wl_block_fragment(s, blocks[i], x, y, c, &d)) continue;
+                if (!wl_block_fragment(s, blocks[i], x, y, c, &d, &e)) continue;
                 n = &cnt[(size_t)(y - u[1]) * uw + (size_t)(x - u[0])];
                 pc = img->color + p * (size_t)L * 4;
                 pd = img->depth + p * (size_t)L;
+                pi = img->interval + p * (size_t)L * 2;
                 for (k = *n; k > 0 && frag_before(c, d, pc + 4 * (k - 1), pd[k - 1]); k--) {
                     memcpy(pc + 4 * k, pc + 4 * (k - 1), 4 * sizeof(float));
                     pd[k] = pd[k - 1];
+                    pi[2 * k] = pi[2 * (k - 1)];
+                    pi[2 * k + 1] = pi[2 * (k - 1) + 1];
                 }
                 memcpy(pc + 4 * k, c, 4 * sizeof(float));
                 pd[k] = d;
+                pi[2 * k] = d;
+                pi[2 * k + 1] = e;
                 (*n)++;
                 img->fragments++;
             }
@@ -367,7 +380,7 @@ static int gather(const wl_scene *cs, int x, int y, ref_frag *f)
         const int *r = s->rects + 4 * b;
         ref_frag g;
         if (x < r[0] || x >= r[2] || y < r[1] || y >= r[3]) continue;
-        if (!wl_block_fragment(s, b, x, y, g.c, &g.d)) continue;
+        if (!wl_block_fragment(s, b, x, y, g.c, &g.d, NULL)) continue;
         g.owner = s->decomp.owner[b];
         for (i = n; i > 0 && frag_before(g.c, g.d, f[i - 1].c, f[i - 1].d); i--)
             f[i] = f[i - 1];

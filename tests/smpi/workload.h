@@ -65,9 +65,12 @@ void wl_scene_free(wl_scene *s);
 void wl_block_rect(const wl_scene *s, int b, int rect[4]);
 
 /* The fragment of block b at pixel (x, y): 1 and its colour and depth, or
- * 0 if the ray misses the block. */
+ * 0 if the ray misses the block.  back (may be NULL) gets the depth where
+ * the ray leaves the block: computed as the neighbour behind computes its
+ * entry (the same face, the same operations), so the two are equal bit
+ * for bit and early blending joins them. */
 int wl_block_fragment(const wl_scene *s, int b, int x, int y, float rgba[4],
-                      float *depth);
+                      float *depth, float *back);
 
 /* Distance from the eye to the centroid of rank's blocks (classic
  * compositing orders ranks by it, nearest first). */
@@ -77,8 +80,11 @@ typedef struct wl_image {
     int viewport[4];            /* x, y, w, h: the blocks' bounding rectangle */
     int layers;                 /* L, 0 if nothing visible */
     float *color, *depth;       /* layered (whole image; NULL if L = 0) */
+    float *interval;            /* the same fragments' {front, back}
+                                   (DEPTH_FLOAT_INTERVAL; NULL if L = 0) */
     float *flat;                /* classic pre-blended RGBA (whole image) */
     size_t color_bytes, depth_bytes, flat_bytes;   /* mapped sizes */
+    size_t interval_bytes;
     long long fragments, active_pixels;
 } wl_image;
 
