@@ -350,18 +350,26 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         pb += ICET_LAYER_COUNT_BYTES;
         out += ICET_LAYER_COUNT_BYTES;
         first = out;
-        if (!early && nf == 1 && nb == 1) {
+        if (nf == 1 && nb == 1) {
             /* The common case; two never overflow (IceTLayerCount holds
-             * at least 127). */
+             * at least 127).  With intervals the second may meet the
+             * first: one fragment then. */
             const int back_first = icetFragmentBefore(pb, pf, color_bytes,
                                                       depth_bytes);
+            IceTSizeType n = 2;
             memcpy(out, back_first ? pb : pf, (size_t)frag);
-            memcpy(out + frag, back_first ? pf : pb, (size_t)frag);
-            out += 2*frag;
+            if (early) {
+                out = icetEmitFragment(out + frag, first, back_first ? pf : pb,
+                                       color_bytes, depth_bytes, &overlap);
+                n = out == first + frag ? 1 : 2;
+            } else {
+                memcpy(out + frag, back_first ? pf : pb, (size_t)frag);
+                out += 2*frag;
+            }
             pf += frag;
             pb += frag;
-            icetStoreLayerCount(count_at, 2);
-            frags += 2;
+            icetStoreLayerCount(count_at, n);
+            frags += n;
             continue;
         }
         ef = pf + nf*frag;
