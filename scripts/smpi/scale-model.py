@@ -98,6 +98,8 @@ def main():
     comm = {(r["ranks"], r["mode"], r["strategy"]): r for r in allsim if r["label"] == "cluster-comm"}
     rnd = [r for r in read(os.path.join(out, "rounds.csv")) if r["label"] == "cluster"]
     runs = read(os.path.join(out, "runs.csv"))
+    # The modes simulated, in this order (early: layered with exit depths).
+    modes = [m for m in ("classic", "layered", "early") if any(r["mode"] == m for r in sim)]
     cal = read(os.path.join(out, "calib.csv"))
     md = []
 
@@ -131,12 +133,14 @@ def main():
                          fmt(float(r["blend_ms"]), 2), fmt(float(r["collect_ms"]), 2),
                          fmt(float(r["bytes_sent_sum"]) / 1e6, 1),
                          fmt(float(r["bytes_sent_max_rank"]) / 1e6, 2),
-                         f"{int(r['fragments']) / 1e6:.2f}", r["active_px_max_rank"],
+                         f"{int(r['fragments']) / 1e6:.2f}",
+                         f"{float(r.get('last_stage_fragments') or 0) / 1e6:.2f}",
+                         r["active_px_max_rank"],
                          r["viewport_px_max_rank"], r["layers_max"],
                          "ok" if r["failed"] == "0" and r["icet_errors"] == "0" else "FAIL"])
         table(["P", "grid", "mode", "strategy", "time ms (median)", "fastest ms", "compress",
                "interlace", "blend+merge", "collect", "MB sent (all ranks)",
-               "MB sent (busiest)", "fragments (M)", "active px (largest rank)",
+               "MB sent (busiest)", "fragments (M)", "last stage (M)", "active px (largest rank)",
                "viewport px (largest)", "layers", "check"], rows)
 
     # ---- runs -----------------------------------------------------------
@@ -154,7 +158,7 @@ def main():
         ps = sorted({int(r["ranks"]) for r in rnd})
         rows = []
         for p in ps:
-            for mode in ("classic", "layered"):
+            for mode in modes:
                 rr = [r for r in rnd if int(r["ranks"]) == p and r["mode"] == mode
                       and r["strategy"] == "radixk"]
                 cells = []
@@ -205,7 +209,7 @@ def main():
                   "so the model below uses P - 1 instead:")
         md.append("")
         prow = []
-        for mode in ("classic", "layered"):
+        for mode in modes:
             pts = [c for k, c in comm.items() if k[1] == mode]
             if len(pts) < 3:
                 continue
@@ -231,7 +235,7 @@ def main():
                   "T_comp = a_c + g B(P)")
         md.append("")
         fit_rows, proj_rows, par_rows = [], [], []
-        for mode in ("classic", "layered"):
+        for mode in modes:
             cp = [c for k, c in comm.items() if k[1] == mode]
             fp = [r for r in sim if r["mode"] == mode
                   and (r["ranks"], r["mode"], r["strategy"]) in comm]
