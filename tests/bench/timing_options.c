@@ -79,6 +79,22 @@ ts_layer_mode_name(int pad, char *buf, size_t size)
     else snprintf(buf, size, "+%d", pad);
 }
 
+/* "classic", "layered" (or "late"), "early", comma separated: M_* bits. */
+static int parse_methods(const char *s)
+{
+    char buf[256], *tok, *save = NULL;
+    int bits = 0;
+    if (strlen(s) >= sizeof(buf)) return -1;
+    strcpy(buf, s);
+    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (!strcmp(tok, "classic")) bits |= M_CLASSIC;
+        else if (!strcmp(tok, "layered") || !strcmp(tok, "late")) bits |= M_LATE;
+        else if (!strcmp(tok, "early")) bits |= M_EARLY;
+        else return -1;
+    }
+    return bits > 0 ? bits : -1;
+}
+
 static int parse_formats(const char *s, int *out)
 {
     if (!strcmp(s, "float")) { out[0] = 0; return 1; }
@@ -115,6 +131,7 @@ ts_parse_options(int argc, char **argv, options *o)
     o->band_lo = 0.0f;
     o->band_hi = 1.0f;
     o->seed = 1;
+    o->methods = M_CLASSIC | M_LATE | M_EARLY;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int bad = 0;
@@ -138,6 +155,8 @@ ts_parse_options(int argc, char **argv, options *o)
             bad = (num_fsi = parse_names(v, fsi)) < 0;
         } else if (!strcmp(a, "-formats")) {
             bad = (o->num_formats = parse_formats(v, o->ubyte)) < 0;
+        } else if (!strcmp(a, "-methods")) {
+            bad = (o->methods = parse_methods(v)) < 0;
         } else if (!strcmp(a, "-zoom")) {
             bad = (o->num_zoom = parse_double_list(v, o->zoom)) < 0;
         } else if (!strcmp(a, "-views")) {
@@ -158,6 +177,7 @@ ts_parse_options(int argc, char **argv, options *o)
         else if (!strcmp(a, "-distance")) o->distance = atof(v);
         else if (!strcmp(a, "-threads")) o->threads = atoi(v);
         else if (!strcmp(a, "-csv")) o->csv = v;
+        else if (!strcmp(a, "-rounds")) o->rounds = v;
         else bad = 1;
         if (bad) return -1;
         i++;
@@ -175,12 +195,14 @@ ts_usage(const char *program)
     fprintf(stderr,
         "usage: %s [-size WxH] [-volume N|XxYxZ] [-blocks LIST] [-si LIST]\n"
         "       [-formats float|ubyte|float,ubyte] [-formats-si LIST] [-layers LIST]\n"
+        "       [-methods classic,layered,early]\n"
         "       [-zoom LIST] [-views V] [-repeat R] [-warmup W] [-band LO:HI]\n"
         "       [-opacity A] [-step S] [-mix F] [-seed S] [-azimuth DEG]\n"
         "       [-elevation DEG] [-distance R] [-threads T] [-no-accuracy]\n"
-        "       [-csv FILE] [-q]\n"
+        "       [-csv FILE] [-rounds FILE] [-q]\n"
         "  defaults: -size 1920x1080 -volume 64 -step 1 -blocks 1,2,4,8,16 -si radixk\n"
         "            -formats float -layers tight -zoom 2 -views 4 -repeat 3 -warmup 1\n"
+        "            -methods classic,layered,early (layered = late blending; also 'late')\n"
         "  -layers items: tight, blocks (one per block of the rank), +K (K empty)\n"
         "  single-image strategies: automatic bswap bswap-folding tree radixk radixkr\n",
         program);

@@ -14,6 +14,11 @@
 /* Layer modes of -layers: the tight count plus pad >= 0, or one per block. */
 #define PAD_BLOCKS (-1)
 
+/* Methods of -methods (bits of options.methods). */
+#define M_CLASSIC 1                /* icetCompositeImage, pre-blended */
+#define M_LATE 2                   /* layered, DEPTH_FLOAT ("layered") */
+#define M_EARLY 4                  /* layered, DEPTH_FLOAT_INTERVAL */
+
 /* options.si[] index the single-image names of strategy_names.h. */
 
 typedef struct options {
@@ -23,10 +28,11 @@ typedef struct options {
     int all_formats[MAX_LIST];     /* per entry of si: run every format */
     double zoom[MAX_LIST];
     int num_zoom;
+    int methods;                   /* M_* bits, default all */
     double azimuth, elevation, distance;
     float opacity, step, mix, band_lo, band_hi;
     unsigned long long seed;
-    const char *csv;
+    const char *csv, *rounds;      /* -csv, -rounds files or NULL */
 } options;
 
 /* 0, or -1 on a bad or unknown option. */

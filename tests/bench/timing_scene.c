@@ -1,5 +1,6 @@
-/* timing_scene.c - block grids, padded and byte layered images, fragment
- * counts and a narrowed transfer function for layered_timing. */
+/* timing_scene.c - block grids, padded and byte layered images (with
+ * their exit depths), fragment counts, the exact per-pixel composite and a
+ * narrowed transfer function for layered_timing. */
 #include "timing_scene.h"
 
 #include <math.h>
@@ -56,26 +57,16 @@ int ts_choose_grid(int ranks, int blocks_per_rank, const int vol_dim[3],
 
 int ts_pad_layers(const scene_layered *in, int num_layers, scene_layered *out)
 {
-    size_t pixels = (size_t)in->width*(size_t)in->height, p, s;
-    int L = in->num_layers;
+    size_t pixels = (size_t)in->width*(size_t)in->height, p;
+    int L = in->num_layers, with_back = in->back != NULL;
     memset(out, 0, sizeof(*out));
     if (num_layers < L || num_layers < 1) return -1;
-    if (pixels > ((size_t)-1)/16/(size_t)num_layers) return -1;
-    out->color = calloc(pixels*(size_t)num_layers*4, sizeof(float));
-    out->depth = malloc(pixels*(size_t)num_layers*sizeof(float));
-    if (out->color == NULL || out->depth == NULL) {
-        scene_layered_free(out);
-        return -1;
-    }
-    out->width = in->width;
-    out->height = in->height;
-    out->num_layers = num_layers;
-    for (s = 0; s < pixels*(size_t)num_layers; s++) out->depth[s] = 1.0f;
+    if (scene_layered_alloc(out, in->width, in->height, num_layers, with_back)) return -1;
     for (p = 0; p < pixels && L > 0; p++) {
-        memcpy(out->color + p*(size_t)num_layers*4, in->color + p*(size_t)L*4,
-               sizeof(float)*4*(size_t)L);
-        memcpy(out->depth + p*(size_t)num_layers, in->depth + p*(size_t)L,
-               sizeof(float)*(size_t)L);
+        size_t to = p*(size_t)num_layers, from = p*(size_t)L;
+        memcpy(out->color + to*4, in->color + from*4, sizeof(float)*4*(size_t)L);
+        memcpy(out->depth + to, in->depth + from, sizeof(float)*(size_t)L);
+        if (with_back) memcpy(out->back + to, in->back + from, sizeof(float)*(size_t)L);
     }
     return 0;
 }
@@ -87,44 +78,95 @@ static unsigned char to_byte(float v)
 }
 
 int ts_layered_to_ubyte(const scene_layered *in, int num_layers,
-                        unsigned char **color, float **depth)
+                        unsigned char **color, float **depth, float **intervals)
 {
     size_t pixels = (size_t)in->width*(size_t)in->height, p;
     size_t L = (size_t)in->num_layers, N = (size_t)num_layers;
+    unsigned char *c_out;
+    float *d_out = NULL, *i_out = NULL;
     *color = NULL;
-    *depth = NULL;
+    if (depth) *depth = NULL;
+    if (intervals) *intervals = NULL;
     if (num_layers < in->num_layers) return -1;
+    if (intervals && L > 0 && in->back == NULL) return -1;
     if (N == 0) return 0;
     if (pixels > ((size_t)-1)/8/N) return -1;
-    *color = calloc(pixels*N*4, 1);
-    *depth = malloc(pixels*N*sizeof(float));
-    if (*color == NULL || *depth == NULL) {
-        free(*color);
-        free(*depth);
-        *color = NULL;
-        *depth = NULL;
+    c_out = calloc(pixels*N*4, 1);
+    if (depth) d_out = malloc(pixels*N*sizeof(float));
+    if (intervals) i_out = malloc(pixels*N*2*sizeof(float));
+    if (c_out == NULL || (depth && d_out == NULL) || (intervals && i_out == NULL)) {
+        free(c_out);
+        free(d_out);
+        free(i_out);
         return -1;
     }
     for (p = 0; p < pixels; p++) {
-        size_t l, kept = 0;
+        size_t l, kept = 0, slot;
         for (l = 0; l < L; l++) {
             const float *c = in->color + (p*L + l)*4;
-            unsigned char *o = *color + (p*N + kept)*4;
+            unsigned char *o = c_out + (p*N + kept)*4;
             if (c[3] == 0.0f) break;
             o[3] = to_byte(c[3]);
             if (o[3] == 0) continue;
             o[0] = to_byte(c[0]);
             o[1] = to_byte(c[1]);
             o[2] = to_byte(c[2]);
-            (*depth)[p*N + kept] = in->depth[p*L + l];
+            slot = p*N + kept;
+            if (d_out) d_out[slot] = in->depth[p*L + l];
+            if (i_out) {
+                i_out[2*slot] = in->depth[p*L + l];
+                i_out[2*slot + 1] = in->back[p*L + l];
+            }
             kept++;
         }
         for (l = kept; l < N; l++) {
-            memset(*color + (p*N + l)*4, 0, 4);
-            (*depth)[p*N + l] = 1.0f;
+            slot = p*N + l;
+            memset(c_out + slot*4, 0, 4);
+            if (d_out) d_out[slot] = 1.0f;
+            if (i_out) i_out[2*slot] = i_out[2*slot + 1] = 1.0f;
         }
     }
+    *color = c_out;
+    if (depth) *depth = d_out;
+    if (intervals) *intervals = i_out;
     return 0;
+}
+
+void ts_exact_composite(const size_t *offset, float *frag, size_t pixels,
+                        int ubyte, double *rgba, int *count)
+{
+    size_t p;
+    for (p = 0; p < pixels; p++) {
+        float *f = frag + 5*offset[p];
+        size_t n = offset[p + 1] - offset[p], i, j;
+        double acc[4] = { 0.0, 0.0, 0.0, 0.0 };
+        int used = 0, a;
+        /* Insertion sort by front: few fragments, and stable. */
+        for (i = 1; i < n; i++) {
+            float t[5];
+            memcpy(t, f + 5*i, sizeof(t));
+            for (j = i; j > 0 && f[5*(j - 1) + 4] > t[4]; j--) {
+                memcpy(f + 5*j, f + 5*(j - 1), sizeof(t));
+            }
+            memcpy(f + 5*j, t, sizeof(t));
+        }
+        for (i = 0; i < n; i++) {
+            const float *c = f + 5*i;
+            double v[4], keep = 1.0 - acc[3];
+            if (ubyte) {
+                unsigned char alpha = to_byte(c[3]);
+                if (alpha == 0) continue;
+                for (a = 0; a < 3; a++) v[a] = to_byte(c[a])/255.0;
+                v[3] = alpha/255.0;
+            } else {
+                for (a = 0; a < 4; a++) v[a] = c[a];
+            }
+            for (a = 0; a < 4; a++) acc[a] += keep*v[a];
+            used++;
+        }
+        for (a = 0; a < 4; a++) rgba[4*p + (size_t)a] = acc[a];
+        count[p] = used;
+    }
 }
 
 void ts_rgba_to_ubyte(const float *rgba, size_t pixels, unsigned char *out)
