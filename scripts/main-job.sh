@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # main-job.sh - installs what a fresh Debian machine lacks, builds the
 # library and the main job (apps/mainjob), and runs the main job on 4 ranks
-# (doc/mainjob.md).  The pictures, the deep EXRs and report.json land in
-# ./out (or $ICET_OUTPUT_DIR); the report table goes to stdout.
+# (doc/mainjob.md): every frame composited layered with late blending and
+# with early blending (DEPTH_FLOAT_INTERVAL), and classic.  The pictures,
+# the deep EXRs (Z and ZBack) and report.json land in ./out (or
+# $ICET_OUTPUT_DIR); the report table goes to stdout.  The main job prints
+# "mainjob: ok" only if both layered composites are within their rounding
+# bounds of the ground truth and early blending left no more fragments to
+# the last stage than late blending; otherwise it exits non-zero.
 #
 #   scripts/main-job.sh [main job options...]
 #   e.g. scripts/main-job.sh -s 1024x768 -volume 384 -frames 8 -f ubyte
@@ -26,5 +31,5 @@ read -r -a preflags <<< "$(cache MPIEXEC_PREFLAGS | tr ';' ' ') $(cache ICET_TES
 
 "$mpiexec" "${numproc_flag:--n}" 4 "${preflags[@]}" "$build/bin/mainjob" -o "$out" "$@"
 echo "main-job.sh: the pictures are in $out" \
-     "(side_by_side.png: ground truth | layered | classic | classic error)"
+     "(side_by_side.png: ground truth | layered late | layered early | classic | classic error)"
 ls -l "$out"

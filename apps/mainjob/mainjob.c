@@ -3,19 +3,28 @@
  * A Rayleigh-Taylor-like volume cut into blocks dealt to the ranks so that
  * every rank's domain is non-convex (apps/scene).  Per frame along an
  * orbit, every rank ray-casts its blocks into a layered image (one
- * fragment per block a ray crosses) and the frame is composited twice:
+ * fragment per block a ray crosses, with its entry and exit depths) and
+ * the frame is composited up to three times:
  *
- *   layered  icetCompositeLayeredImage: fragments merged by depth, blended
- *            once - equal to the ground truth up to float rounding;
+ *   late     icetCompositeLayeredImage, depth FLOAT: fragments merged by
+ *            depth, all blended at the last stage - equal to the ground
+ *            truth up to float rounding;
+ *   early    the same with DEPTH_FLOAT_INTERVAL: fragments whose intervals
+ *            meet (one's exit depth is the next one's entry, bit for bit)
+ *            are blended as soon as a merge brings them together, so fewer
+ *            reach the last stage - equal to the ground truth up to
+ *            rounding as well (-blend late|early|both, default both);
  *   classic  icetCompositeImage, ordered BLEND, each rank's fragments
  *            pre-blended and the ranks ordered by the camera's distance to
  *            their blocks' centroid - what applications do today, wrong
  *            wherever the ranks' blocks interleave in depth.
  *
- * Rank 0 renders the whole volume alone as ground truth, measures both
- * errors, writes the pictures and prints the report; the run fails if the
- * layered error exceeds its rounding bound (mj_layered_bound) or IceT
- * reported an error.  Ends with "mainjob: ok" or "mainjob: FAILED".
+ * Rank 0 renders the whole volume alone as ground truth, measures the
+ * errors, writes the pictures and prints the report; the run fails if a
+ * layered error exceeds its rounding bound (mj_layered_bound,
+ * mj_early_bound), IceT reported an error, or early blending left more
+ * fragments to the last stage than late blending.  Ends with
+ * "mainjob: ok" or "mainjob: FAILED".
  */
 #include "mainjob.h"
 
@@ -44,7 +53,7 @@ typedef struct job {
     scene_domain mine, whole;       /* bricks (not when loading) */
     size_t pixels;
     float *flat;                    /* this rank's pre-blended image */
-    float *lay, *cls, *truth, *truth_depth;   /* rank 0 */
+    float *lay, *ear, *cls, *truth, *truth_depth;   /* rank 0 */
     int *order;
     mj_run run;
 } job;
@@ -97,7 +106,7 @@ static void get_render(job *j, const scene_camera *cam, int frame, scene_layered
     }
     if (j->opt.save_dir) {
         mj_path(path, sizeof(path), j->opt.save_dir, stem, frame, j->opt.frames, "bin");
-        if (scene_store_write(path, key, img)) MPI_Abort(MPI_COMM_WORLD, 1);
+        if (scene_store_write_back(path, key, img)) MPI_Abort(MPI_COMM_WORLD, 1);
     }
 }
 
@@ -138,7 +147,8 @@ static double get_truth(job *j, const scene_camera *cam, int frame)
     return MPI_Wtime() - t0;
 }
 
-/* 1 if b holds exactly a's active fragments (a file keeps no empty slots). */
+/* 1 if b holds exactly a's active fragments (a file keeps no empty slots),
+ * exit depths too where a has them. */
 static int same_fragments(const scene_layered *a, const scene_layered *b)
 {
     const size_t pixels = (size_t)a->width * (size_t)a->height;
@@ -157,12 +167,15 @@ static int same_fragments(const scene_layered *a, const scene_layered *b)
             if (memcmp(a->color + sa * 4, b->color + sb * 4, 4 * sizeof(float))
                 || memcmp(a->depth + sa, b->depth + sb, sizeof(float)))
                 return 0;
+            if (a->back && (!b->back || memcmp(a->back + sa, b->back + sb, sizeof(float))))
+                return 0;
         }
     }
     return 1;
 }
 
-/* Each rank's deep EXR; with -check-deep read back and compared. */
+/* Each rank's deep EXR (Z and ZBack when the render has exit depths);
+ * with -check-deep read back and compared. */
 static void write_deep(job *j, int frame, const scene_layered *img)
 {
     char path[PATH_SIZE], stem[32];
@@ -170,7 +183,8 @@ static void write_deep(job *j, int frame, const scene_layered *img)
     if (j->opt.write != MJ_WRITE_ALL) return;
     snprintf(stem, sizeof(stem), "rank%d_layers", j->rank);
     mj_path(path, sizeof(path), j->opt.out_dir, stem, frame, j->opt.frames, "exr");
-    if (scene_exr_write_deep(path, img)) {
+    if (img->num_layers > 0 && !img->back ? scene_exr_write_deep(path, img)
+                                          : scene_exr_write_deep_volume(path, img)) {
         fprintf(stderr, "mainjob: rank %d: cannot write %s\n", j->rank, path);
         j->run.failures++;
         return;
@@ -197,36 +211,66 @@ static size_t worst_pixel(const float *a, const float *b, size_t pixels)
     return worst;
 }
 
+/* Rank 0: a layered composite's error against the ground truth and its
+ * bound; counts a failure (message naming the mode) if it is above. */
+static void judge_layered(job *j, int frame, const char *mode, const float *img,
+                          const mj_composite *c, double err[2], double bound)
+{
+    const mj_options *o = &j->opt;
+    scene_image_error(img, j->truth, j->pixels, &err[0], &err[1]);
+    if (c->icet_error) {
+        fprintf(stderr, "mainjob: frame %d: IceT reported an error (%s composite)\n", frame,
+                mode);
+        j->run.failures++;
+    }
+    if (err[1] > bound) {
+        const size_t p = worst_pixel(img, j->truth, j->pixels);
+        const float *a = img + 4 * p, *b = j->truth + 4 * p;
+        fprintf(stderr, "mainjob: frame %d: %s max error %.3g exceeds %.3g; worst pixel"
+                " (%d, %d): %.6g %.6g %.6g %.6g, ground truth %.6g %.6g %.6g %.6g\n", frame,
+                mode, err[1], bound, (int)(p % (size_t)o->width),
+                (int)(p / (size_t)o->width), a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]);
+        j->run.failures++;
+    }
+}
+
 /* Rank 0: errors, the checks and the pictures of a finished frame. */
 static void judge_frame(job *j, int frame, mj_frame *fr)
 {
     const mj_options *o = &j->opt;
-    scene_image_error(j->lay, j->truth, j->pixels, &fr->err_layered[0], &fr->err_layered[1]);
+    const int late = (o->blend & MJ_BLEND_LATE) != 0, early = (o->blend & MJ_BLEND_EARLY) != 0;
+    /* The layered error classic is held against: late's, or early's alone. */
+    const double *ref = late ? fr->err_layered : fr->err_early;
+    const double ref_bound = late ? fr->bound : fr->bound_early;
     scene_image_error(j->cls, j->truth, j->pixels, &fr->err_classic[0], &fr->err_classic[1]);
-    if (fr->layered.icet_error || fr->classic.icet_error) {
-        fprintf(stderr, "mainjob: frame %d: IceT reported an error (%s composite)\n", frame,
-                fr->layered.icet_error ? "layered" : "classic");
+    if (late)
+        judge_layered(j, frame, "late layered", j->lay, &fr->layered, fr->err_layered, fr->bound);
+    if (early)
+        judge_layered(j, frame, "early layered", j->ear, &fr->early, fr->err_early,
+                      fr->bound_early);
+    if (fr->classic.icet_error) {
+        fprintf(stderr, "mainjob: frame %d: IceT reported an error (classic composite)\n", frame);
         j->run.failures++;
     }
-    if (fr->err_layered[1] > fr->bound) {
-        const size_t p = worst_pixel(j->lay, j->truth, j->pixels);
-        const float *a = j->lay + 4 * p, *b = j->truth + 4 * p;
-        fprintf(stderr, "mainjob: frame %d: layered max error %.3g exceeds %.3g; worst pixel"
-                " (%d, %d): %.6g %.6g %.6g %.6g, ground truth %.6g %.6g %.6g %.6g\n", frame,
-                fr->err_layered[1], fr->bound, (int)(p % (size_t)o->width),
-                (int)(p / (size_t)o->width), a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]);
+    /* Early blending can only take fragments away from the last stage. */
+    if (late && early && fr->early.fragments_blended > fr->layered.fragments_blended) {
+        fprintf(stderr, "mainjob: frame %d: early blending left %.0f fragments to the last"
+                " stage, late %.0f\n", frame, fr->early.fragments_blended,
+                fr->layered.fragments_blended);
         j->run.failures++;
     }
     /* "Clearly larger": ten times the layered error (largest and RMSE)
      * and above the layered bound. */
-    if (o->check_classic && !(fr->err_classic[1] > 10.0 * fr->err_layered[1]
-                              && fr->err_classic[1] > fr->bound
-                              && fr->err_classic[0] > 10.0 * fr->err_layered[0])) {
+    if (o->check_classic && !(fr->err_classic[1] > 10.0 * ref[1]
+                              && fr->err_classic[1] > ref_bound
+                              && fr->err_classic[0] > 10.0 * ref[0])) {
         fprintf(stderr, "mainjob: frame %d: classic error (RMSE %.3g, max %.3g) is not clearly"
                 " larger than the layered one\n", frame, fr->err_classic[0], fr->err_classic[1]);
         j->run.failures++;
     }
-    if (o->write != MJ_WRITE_NONE && mj_write_frame_images(o, frame, j->truth, j->lay, j->cls)) {
+    if (o->write != MJ_WRITE_NONE
+        && mj_write_frame_images(o, frame, j->truth, late ? j->lay : NULL,
+                                 early ? j->ear : NULL, j->cls)) {
         fprintf(stderr, "mainjob: frame %d: cannot write the pictures\n", frame);
         j->run.failures++;
     }
@@ -260,7 +304,10 @@ static void run_frame(job *j, int frame)
     MPI_Gather(&L, 1, MPI_INT, layers, 1, MPI_INT, 0, MPI_COMM_WORLD);
     progress(j, " %.2f s; compositing...", fr->render);
 
-    mj_composite_layered(o, &j->dec, &cam, &img, j->lay, &fr->layered);
+    if (o->blend & MJ_BLEND_LATE)
+        mj_composite_layered(o, &j->dec, &cam, &img, 0, j->lay, &fr->layered);
+    if (o->blend & MJ_BLEND_EARLY)
+        mj_composite_layered(o, &j->dec, &cam, &img, 1, j->ear, &fr->early);
     scene_rank_order(&j->dec, &cam, j->order);
     mj_composite_classic(o, &j->dec, &cam, j->flat, j->order, j->cls, &fr->classic);
     write_deep(j, frame, &img);
@@ -274,6 +321,7 @@ static void run_frame(job *j, int frame)
         }
         if (total > j->run.total_layers) j->run.total_layers = total;
         fr->bound = mj_layered_bound(total, o->float_colour);
+        fr->bound_early = mj_early_bound(total, o->float_colour);
         progress(j, " ground truth...");
         fr->truth = get_truth(j, &cam, frame);
         progress(j, " %.2f s; writing...", fr->truth);
@@ -319,6 +367,7 @@ static void set_up(job *j)
     if (!j->run.frames || !j->run.layers) MPI_Abort(MPI_COMM_WORLD, 1);
     if (j->rank == 0) {
         j->lay = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
+        j->ear = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
         j->cls = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
         j->truth = (float *)alloc_or_die(j, sizeof(float) * 4 * j->pixels);
         j->truth_depth = (float *)alloc_or_die(j, sizeof(float) * j->pixels);
@@ -346,6 +395,7 @@ static void tear_down(job *j)
     scene_decomp_free(&j->dec);
     free(j->flat);
     free(j->lay);
+    free(j->ear);
     free(j->cls);
     free(j->truth);
     free(j->truth_depth);

@@ -31,6 +31,9 @@ void mj_usage(const char *program)
         "  -i, -single NAME       automatic (default), bswap, bswap-folding, tree,\n"
         "                         radixk, radixkr\n"
         "  -f, -format F          colour format: float (default) or ubyte\n"
+        "  -blend late|early|both layered composites: late (DEPTH_FLOAT), early\n"
+        "                         (DEPTH_FLOAT_INTERVAL, fragments that meet blend at\n"
+        "                         once) or both (default)\n"
         "  -frames N              frames along an orbit, 360/N degrees apart (1)\n"
         "  -azimuth D, -elevation D   camera of the first frame (30, 20 degrees)\n"
         "  -distance R, -zoom Z   camera distance in bounding-sphere radii (1.8),\n"
@@ -103,6 +106,7 @@ static void defaults(mj_options *o)
     o->strategy = ICET_STRATEGY_SEQUENTIAL;
     o->single_image = ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC;
     o->float_colour = 1;
+    o->blend = MJ_BLEND_BOTH;
     o->write = MJ_WRITE_ALL;
     o->out_dir = "out";
 }
@@ -127,6 +131,13 @@ static int take(mj_options *o, const char *a, const char *v)
     if (!strcmp(a, "f") || !strcmp(a, "format")) {
         if (!strcmp(v, "float")) o->float_colour = 1;
         else if (!strcmp(v, "ubyte")) o->float_colour = 0;
+        else return -1;
+        return 0;
+    }
+    if (!strcmp(a, "blend")) {
+        if (!strcmp(v, "late")) o->blend = MJ_BLEND_LATE;
+        else if (!strcmp(v, "early")) o->blend = MJ_BLEND_EARLY;
+        else if (!strcmp(v, "both")) o->blend = MJ_BLEND_BOTH;
         else return -1;
         return 0;
     }

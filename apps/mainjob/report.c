@@ -29,23 +29,26 @@ static int write_pair(const mj_options *o, const char *stem, int frame, const fl
 }
 
 int mj_write_frame_images(const mj_options *o, int frame, const float *truth,
-                          const float *layered, const float *classic)
+                          const float *layered, const float *early,
+                          const float *classic)
 {
     const size_t pixels = (size_t)o->width * (size_t)o->height;
     char path[PATH_SIZE];
-    const float *row[4];
+    const float *row[5];
     float *heat = (float *)malloc(sizeof(float) * 4 * pixels);
-    int rc;
+    int rc, n = 0;
     if (!heat) return -1;
-    rc = write_pair(o, "ground_truth", frame, truth) | write_pair(o, "layered", frame, layered)
-       | write_pair(o, "classic", frame, classic);
+    rc = write_pair(o, "ground_truth", frame, truth) | write_pair(o, "classic", frame, classic);
+    if (layered) rc |= write_pair(o, "layered", frame, layered);
+    if (early) rc |= write_pair(o, "early", frame, early);
     scene_error_heatmap(classic, truth, pixels, HEAT_SCALE, heat);
-    row[0] = truth;
-    row[1] = layered;
-    row[2] = classic;
-    row[3] = heat;
+    row[n++] = truth;
+    if (layered) row[n++] = layered;
+    if (early) row[n++] = early;
+    row[n++] = classic;
+    row[n++] = heat;
     mj_path(path, sizeof(path), o->out_dir, "side_by_side", frame, o->frames, "png");
-    rc |= scene_png_write_row(path, o->width, o->height, 4, row, png_bg, 8);
+    rc |= scene_png_write_row(path, o->width, o->height, n, row, png_bg, 8);
     free(heat);
     return rc;
 }
@@ -65,18 +68,52 @@ double mj_layered_bound(int fragments, int float_colour)
     return b;
 }
 
+/* Early blending does the same number of blends, only some sooner: a run
+ * of k fragments that meet takes k - 1 early blends and one final blend
+ * where late blending takes k final ones, each rounding alike in float, so
+ * the float bound is the same.  In bytes each early blend rounds its
+ * result to a byte once more (0.5/255), at most n - 1 of them. */
+double mj_early_bound(int fragments, int float_colour)
+{
+    double b = mj_layered_bound(fragments, float_colour);
+    if (!float_colour && fragments > 1) b += 0.5 * (fragments - 1) / 255.0;
+    return b;
+}
+
+/* The composites of a run, as columns of the table and keys of the JSON. */
+enum { MJ_COL_LATE, MJ_COL_EARLY, MJ_COL_CLASSIC, MJ_NUM_COLS };
+static const char *const col_names[MJ_NUM_COLS] = {"late", "early", "classic"};
+
 typedef struct summary {
     double render, generate, preblend, truth;
-    double lay[MJ_NUM_TIMES], cls[MJ_NUM_TIMES], lay_bytes, cls_bytes;
-    double err_lay[2], err_cls[2], bound;
+    mj_composite c[MJ_NUM_COLS];      /* times, bytes, fragments: means */
+    double err[MJ_NUM_COLS][2], bound[MJ_NUM_COLS];
 } summary;
 
-/* Times and bytes: mean over frames; errors: worst frame; bound: the
- * tightest frame's. */
+static int col_ran(const mj_options *o, int col)
+{
+    if (col == MJ_COL_LATE) return (o->blend & MJ_BLEND_LATE) != 0;
+    if (col == MJ_COL_EARLY) return (o->blend & MJ_BLEND_EARLY) != 0;
+    return 1;
+}
+
+static const mj_composite *frame_col(const mj_frame *fr, int col)
+{
+    return col == MJ_COL_LATE ? &fr->layered : col == MJ_COL_EARLY ? &fr->early : &fr->classic;
+}
+
+static const double *frame_err(const mj_frame *fr, int col)
+{
+    return col == MJ_COL_LATE ? fr->err_layered
+         : col == MJ_COL_EARLY ? fr->err_early : fr->err_classic;
+}
+
+/* Times, bytes and fragments: mean over frames; errors: worst frame;
+ * bounds: the tightest frame's; an IceT error in any frame counts. */
 static void summarise(const mj_run *run, summary *s)
 {
     const int n = run->opt->frames;
-    int f, i;
+    int f, i, col;
     memset(s, 0, sizeof(*s));
     for (f = 0; f < n; f++) {
         const mj_frame *fr = &run->frames[f];
@@ -84,17 +121,19 @@ static void summarise(const mj_run *run, summary *s)
         s->generate += fr->generate / n;
         s->preblend += fr->preblend / n;
         s->truth += fr->truth / n;
-        for (i = 0; i < MJ_NUM_TIMES; i++) {
-            s->lay[i] += fr->layered.seconds[i] / n;
-            s->cls[i] += fr->classic.seconds[i] / n;
+        for (col = 0; col < MJ_NUM_COLS; col++) {
+            const mj_composite *c = frame_col(fr, col);
+            const double *e = frame_err(fr, col);
+            for (i = 0; i < MJ_NUM_TIMES; i++) s->c[col].seconds[i] += c->seconds[i] / n;
+            s->c[col].bytes_sent += c->bytes_sent / n;
+            s->c[col].fragments_blended += c->fragments_blended / n;
+            s->c[col].icet_error |= c->icet_error;
+            for (i = 0; i < 2; i++)
+                if (e[i] > s->err[col][i]) s->err[col][i] = e[i];
         }
-        s->lay_bytes += fr->layered.bytes_sent / n;
-        s->cls_bytes += fr->classic.bytes_sent / n;
-        for (i = 0; i < 2; i++) {
-            if (fr->err_layered[i] > s->err_lay[i]) s->err_lay[i] = fr->err_layered[i];
-            if (fr->err_classic[i] > s->err_cls[i]) s->err_cls[i] = fr->err_classic[i];
-        }
-        if (f == 0 || fr->bound < s->bound) s->bound = fr->bound;
+        if (f == 0 || fr->bound < s->bound[MJ_COL_LATE]) s->bound[MJ_COL_LATE] = fr->bound;
+        if (f == 0 || fr->bound_early < s->bound[MJ_COL_EARLY])
+            s->bound[MJ_COL_EARLY] = fr->bound_early;
     }
 }
 
@@ -103,11 +142,29 @@ static const char *const time_names[MJ_NUM_TIMES] = {
 static const char *const json_names[MJ_NUM_TIMES] = {
     "compress", "composite", "merge", "blend", "collect", "total_draw"};
 
+/* One row: a label, then per column that ran a number (format fmt, times
+ * scale) or the text `dash` where the column has none (has[col] 0). */
+static void row(const mj_options *o, const char *label, const char *fmt, double scale,
+                const double v[MJ_NUM_COLS], const int has[MJ_NUM_COLS], const char *dash)
+{
+    int col;
+    printf("%-28s", label);
+    for (col = 0; col < MJ_NUM_COLS; col++) {
+        if (!col_ran(o, col)) continue;
+        if (has[col]) printf(fmt, scale * v[col]);
+        else printf(" %12s", dash);
+    }
+    printf("\n");
+}
+
 void mj_print_report(const mj_run *run)
 {
+    static const int all[MJ_NUM_COLS] = {1, 1, 1}, layered[MJ_NUM_COLS] = {1, 1, 0};
+    static const int classic_only[MJ_NUM_COLS] = {0, 0, 1};
     const mj_options *o = run->opt;
+    double v[MJ_NUM_COLS];
     summary s;
-    int r, i;
+    int r, i, col;
     summarise(run, &s);
     printf("mainjob: %d ranks, image %dx%d %s, volume %dx%dx%d (seed %llu), blocks %dx%dx%d %s"
            " (%d face contacts), strategy %s, single-image %s, %d frame%s\n",
@@ -121,21 +178,33 @@ void mj_print_report(const mj_run *run)
     printf(" (sum %d); classic order, front first:", run->total_layers);
     for (r = 0; r < run->num_ranks; r++) printf(" %d", run->order[r]);
     printf("%s\n", run->unordered ? " (ignored: the strategy does not order)" : "");
-    printf("%-28s %12s %12s\n", o->frames > 1 ? "ms, slowest rank, mean" : "ms, slowest rank",
-           "layered", "classic");
-    printf("%-28s %12.1f %12s\n", o->load_dir ? "render (loaded)" : "render", 1e3 * s.render,
-           "same");
-    printf("%-28s %12s %12.1f\n", "pre-blend", "-", 1e3 * s.preblend);
-    for (i = 0; i < MJ_NUM_TIMES; i++) {
-        if (i == MJ_T_MERGE)
-            printf("%-28s %12.2f %12s\n", time_names[i], 1e3 * s.lay[i], "-");
-        else
-            printf("%-28s %12.2f %12.2f\n", time_names[i], 1e3 * s.lay[i], 1e3 * s.cls[i]);
+    printf("%-28s", o->frames > 1 ? "ms, slowest rank, mean" : "ms, slowest rank");
+    for (col = 0; col < MJ_NUM_COLS; col++)
+        if (col_ran(o, col)) printf(" %12s", col_names[col]);
+    printf("\n");
+    /* The render is one for all columns: its time under the first. */
+    printf("%-28s", o->load_dir ? "render (loaded)" : "render");
+    for (col = 0, i = 0; col < MJ_NUM_COLS; col++) {
+        if (!col_ran(o, col)) continue;
+        if (i++ == 0) printf(" %12.1f", 1e3 * s.render);
+        else printf(" %12s", "same");
     }
-    printf("%-28s %12.0f %12.0f\n", "bytes sent, all ranks", s.lay_bytes, s.cls_bytes);
-    printf("%-28s %12.3g %12.3g\n", "RMSE vs ground truth", s.err_lay[0], s.err_cls[0]);
-    printf("%-28s %12.3g %12.3g\n", "max error vs ground truth", s.err_lay[1], s.err_cls[1]);
-    printf("%-28s %12.3g %12s\n", "allowed max error", s.bound, "-");
+    printf("\n");
+    v[MJ_COL_CLASSIC] = s.preblend;
+    row(o, "pre-blend", " %12.1f", 1e3, v, classic_only, "-");
+    for (i = 0; i < MJ_NUM_TIMES; i++) {
+        for (col = 0; col < MJ_NUM_COLS; col++) v[col] = s.c[col].seconds[i];
+        row(o, time_names[i], " %12.2f", 1e3, v, i == MJ_T_MERGE ? layered : all, "-");
+    }
+    for (col = 0; col < MJ_NUM_COLS; col++) v[col] = s.c[col].bytes_sent;
+    row(o, "bytes sent, all ranks", " %12.0f", 1.0, v, all, "-");
+    for (col = 0; col < MJ_NUM_COLS; col++) v[col] = s.c[col].fragments_blended;
+    row(o, "fragments at last stage", " %12.0f", 1.0, v, layered, "-");
+    for (col = 0; col < MJ_NUM_COLS; col++) v[col] = s.err[col][0];
+    row(o, "RMSE vs ground truth", " %12.3g", 1.0, v, all, "-");
+    for (col = 0; col < MJ_NUM_COLS; col++) v[col] = s.err[col][1];
+    row(o, "max error vs ground truth", " %12.3g", 1.0, v, all, "-");
+    row(o, "allowed max error", " %12.3g", 1.0, s.bound, layered, "-");
     if (o->load_dir)
         printf("other: ground truth loaded in %.1f ms\n", 1e3 * s.truth);
     else
@@ -143,13 +212,44 @@ void mj_print_report(const mj_run *run)
                1e3 * s.generate, 1e3 * run->truth_generate, 1e3 * s.truth);
 }
 
-static void json_times(FILE *f, const char *name, const mj_composite *c, const char *end)
+/* "name": {times, bytes, [fragments,] icet_error} */
+static void json_times(FILE *f, const char *name, const mj_composite *c, int layered,
+                       const char *end)
 {
     int i;
     fprintf(f, "\"%s\": {", name);
     for (i = 0; i < MJ_NUM_TIMES; i++) fprintf(f, "\"%s\": %.6g, ", json_names[i], c->seconds[i]);
-    fprintf(f, "\"bytes_sent\": %.0f, \"icet_error\": %s}%s", c->bytes_sent,
-            c->icet_error ? "true" : "false", end);
+    fprintf(f, "\"bytes_sent\": %.0f, ", c->bytes_sent);
+    if (layered) fprintf(f, "\"fragments_blended\": %.0f, ", c->fragments_blended);
+    fprintf(f, "\"icet_error\": %s}%s", c->icet_error ? "true" : "false", end);
+}
+
+/* The composites that ran and their "error" object. */
+static void json_composites(FILE *f, const mj_options *o, const mj_composite *const c[],
+                            const double *const err[], const double bound[],
+                            const char *indent)
+{
+    int col, first = 1;
+    for (col = 0; col < MJ_NUM_COLS; col++)
+        if (col_ran(o, col)) {
+            json_times(f, col_names[col], c[col], col != MJ_COL_CLASSIC, ",\n");
+            fputs(indent, f);
+        }
+    fprintf(f, "\"error\": {");
+    for (col = 0; col < MJ_NUM_COLS; col++) {
+        if (!col_ran(o, col)) continue;
+        fprintf(f, "%s\"%s\": {\"rmse\": %.6g, \"max\": %.6g", first ? "" : ", ",
+                col_names[col], err[col][0], err[col][1]);
+        first = 0;
+        if (col != MJ_COL_CLASSIC) fprintf(f, ", \"bound\": %.6g", bound[col]);
+        fprintf(f, "}");
+    }
+    fprintf(f, "}}");
+}
+
+static const char *blend_name(int blend)
+{
+    return blend == MJ_BLEND_LATE ? "late" : blend == MJ_BLEND_EARLY ? "early" : "both";
 }
 
 int mj_write_json(const mj_run *run)
@@ -158,19 +258,11 @@ int mj_write_json(const mj_run *run)
     char path[PATH_SIZE];
     FILE *f;
     summary s;
-    mj_composite lay, cls;
-    int r, k;
+    const mj_composite *c[MJ_NUM_COLS];
+    const double *err[MJ_NUM_COLS];
+    double bound[MJ_NUM_COLS];
+    int r, k, col;
     summarise(run, &s);
-    memset(&lay, 0, sizeof(lay));
-    memset(&cls, 0, sizeof(cls));
-    memcpy(lay.seconds, s.lay, sizeof(s.lay));
-    memcpy(cls.seconds, s.cls, sizeof(s.cls));
-    lay.bytes_sent = s.lay_bytes;
-    cls.bytes_sent = s.cls_bytes;
-    for (k = 0; k < o->frames; k++) {
-        lay.icet_error |= run->frames[k].layered.icet_error;
-        cls.icet_error |= run->frames[k].classic.icet_error;
-    }
     mj_path(path, sizeof(path), o->out_dir, "report", -1, 1, "json");
     f = fopen(path, "w");
     if (!f) {
@@ -183,36 +275,40 @@ int mj_write_json(const mj_run *run)
             o->vol[0], o->vol[1], o->vol[2], o->seed, o->blocks[0], o->blocks[1], o->blocks[2]);
     fprintf(f, "  \"assign\": \"%s\",\n  \"face_contacts\": %d,\n  \"strategy\": \"%s\",\n"
             "  \"single_image_strategy\": \"%s\",\n  \"classic_order_ignored\": %s,\n"
-            "  \"loaded_render\": %s,\n",
+            "  \"loaded_render\": %s,\n  \"blend\": \"%s\",\n",
             scene_assign_name(o->assign), run->face_contacts, mj_strategy_name(o->strategy),
             mj_single_image_name(o->single_image), run->unordered ? "true" : "false",
-            o->load_dir ? "true" : "false");
+            o->load_dir ? "true" : "false", blend_name(o->blend));
     fprintf(f, "  \"layers_per_rank\": [");
     for (r = 0; r < run->num_ranks; r++)
         fprintf(f, "%d%s", run->layers[r], r + 1 < run->num_ranks ? ", " : "");
-    fprintf(f, "],\n  \"times_are\": \"seconds, slowest rank; bytes summed over ranks\",\n");
+    fprintf(f, "],\n  \"times_are\": \"seconds, slowest rank; bytes and fragments summed over"
+            " ranks\",\n");
     fprintf(f, "  \"frames\": [\n");
     for (k = 0; k < o->frames; k++) {
         const mj_frame *fr = &run->frames[k];
         fprintf(f, "    {\"azimuth\": %.6g, \"render\": %.6g, \"generate\": %.6g, "
                 "\"preblend\": %.6g, \"ground_truth\": %.6g,\n     ",
                 fr->azimuth, fr->render, fr->generate, fr->preblend, fr->truth);
-        json_times(f, "layered", &fr->layered, ",\n     ");
-        json_times(f, "classic", &fr->classic, ",\n     ");
-        fprintf(f, "\"error\": {\"layered\": {\"rmse\": %.6g, \"max\": %.6g, \"bound\": %.6g}, "
-                "\"classic\": {\"rmse\": %.6g, \"max\": %.6g}}}%s\n",
-                fr->err_layered[0], fr->err_layered[1], fr->bound, fr->err_classic[0],
-                fr->err_classic[1], k + 1 < o->frames ? "," : "");
+        for (col = 0; col < MJ_NUM_COLS; col++) {
+            c[col] = frame_col(fr, col);
+            err[col] = frame_err(fr, col);
+        }
+        bound[MJ_COL_LATE] = fr->bound;
+        bound[MJ_COL_EARLY] = fr->bound_early;
+        bound[MJ_COL_CLASSIC] = 0.0;
+        json_composites(f, o, c, err, bound, "     ");
+        fprintf(f, "%s\n", k + 1 < o->frames ? "," : "");
     }
     fprintf(f, "  ],\n  \"summary\": {\"frames\": %d, \"render\": %.6g, \"preblend\": %.6g, "
             "\"ground_truth\": %.6g, \"ground_truth_generate\": %.6g,\n    ",
             o->frames, s.render, s.preblend, s.truth, run->truth_generate);
-    json_times(f, "layered", &lay, ",\n    ");
-    json_times(f, "classic", &cls, ",\n    ");
-    fprintf(f, "\"error\": {\"layered\": {\"rmse\": %.6g, \"max\": %.6g, \"bound\": %.6g}, "
-            "\"classic\": {\"rmse\": %.6g, \"max\": %.6g}}},\n",
-            s.err_lay[0], s.err_lay[1], s.bound, s.err_cls[0], s.err_cls[1]);
-    fprintf(f, "  \"failures\": %d\n}\n", run->failures);
+    for (col = 0; col < MJ_NUM_COLS; col++) {
+        c[col] = &s.c[col];
+        err[col] = s.err[col];
+    }
+    json_composites(f, o, c, err, s.bound, "    ");
+    fprintf(f, ",\n  \"failures\": %d\n}\n", run->failures);
     if (fclose(f) != 0) return -1;
     return 0;
 }

@@ -3,8 +3,9 @@
  * Flat files go through the library's encode/decode pipelines (they
  * compress).  Deep files are written and read as raw uncompressed chunks:
  * per scanline a table of cumulative 32-bit sample counts, then for each
- * channel (in the file's sorted order A B G R Z) every pixel's samples,
- * little-endian - the on-disk layout, no conversion needed on x86/ARM. */
+ * channel (in the file's sorted order A B G R Z, then ZBack when the file
+ * has exit depths) every pixel's samples, little-endian - the on-disk
+ * layout, no conversion needed on x86/ARM. */
 #include "exr_io.h"
 
 #include <openexr.h>
@@ -13,7 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const chan_names[5] = {"A", "B", "G", "R", "Z"};
+/* In EXR's sorted channel order; ZBack only in deep files. */
+static const char *const chan_names[6] = {"A", "B", "G", "R", "Z", "ZBack"};
 
 static int little_endian(void)
 {
@@ -32,16 +34,17 @@ static int fail(exr_context_t *ctx, const char *path, const char *what,
     return -1;
 }
 
-/* Index of a channel among A B G R Z, or -1. */
+/* Index of a channel among A B G R Z ZBack, or -1. */
 static int chan_index(const char *name)
 {
     int c;
-    for (c = 0; c < 5; c++)
+    for (c = 0; c < 6; c++)
         if (!strcmp(name, chan_names[c])) return c;
     return -1;
 }
 
-/* Our component for channel c: A B G R Z -> 3 2 1 0 and depth. */
+/* Our component for channel c: A B G R -> 3 2 1 0 (then Z: depth, ZBack:
+ * back). */
 static const int rgba_slot[4] = {3, 2, 1, 0};
 
 static int start_part(exr_context_t *ctx, const char *path, exr_storage_t storage,
@@ -60,7 +63,7 @@ static int start_part(exr_context_t *ctx, const char *path, exr_storage_t storag
         rv = exr_initialize_required_attr_simple(*ctx, *part, width, height, comp);
     for (c = 0; c < nchan && rv == EXR_ERR_SUCCESS; c++)
         rv = exr_add_channel(*ctx, *part, chan_names[c], EXR_PIXEL_FLOAT,
-                             (c == 0 || c == 4) ? EXR_PERCEPTUALLY_LINEAR
+                             (c == 0 || c >= 4) ? EXR_PERCEPTUALLY_LINEAR
                                                 : EXR_PERCEPTUALLY_LOGARITHMIC,
                              1, 1);
     if (rv == EXR_ERR_SUCCESS) rv = exr_write_header(*ctx);
@@ -191,7 +194,10 @@ int scene_exr_read_rgba(const char *path, int *width, int *height,
         for (i = 0; i < dec.channel_count; i++) {
             exr_coding_channel_info_t *ch = &dec.channels[i];
             int c = chan_index(ch->channel_name);
-            if (c < 0 || ch->width != w || ch->height > lines) { ch->decode_to_ptr = NULL; continue; }
+            if (c < 0 || c > 4 || ch->width != w || ch->height > lines) {
+                ch->decode_to_ptr = NULL;
+                continue;
+            }
             present[c] = 1;
             ch->user_pixel_stride = 4;
             ch->user_line_stride = 4 * w;
@@ -243,16 +249,17 @@ static int active_count(const scene_layered *img, size_t p)
     return n;
 }
 
-int scene_exr_write_deep(const char *path, const scene_layered *img)
+static int write_deep(const char *path, const scene_layered *img, int with_back)
 {
     exr_context_t ctx = NULL;
     exr_result_t rv = EXR_ERR_SUCCESS;
     int part, lines, y, w, h, L;
+    const int nchan = with_back ? 6 : 5;
     int32_t *table = NULL;
     float *packed = NULL;
     if (!path || !img || img->width < 1 || img->height < 1 || img->num_layers < 0
         || img->width > 65536 || img->height > 65536
-        || (img->num_layers > 0 && (!img->color || !img->depth)))
+        || (img->num_layers > 0 && (!img->color || !img->depth || (with_back && !img->back))))
         return -1;
     if (!little_endian()) {
         fprintf(stderr, "exr_io: deep files need a little-endian host\n");
@@ -260,12 +267,12 @@ int scene_exr_write_deep(const char *path, const scene_layered *img)
     }
     w = img->width; h = img->height; L = img->num_layers;
     if (start_part(&ctx, path, EXR_STORAGE_DEEP_SCANLINE, w, h,
-                   EXR_COMPRESSION_NONE, 5, &part))
+                   EXR_COMPRESSION_NONE, nchan, &part))
         return -1;
     rv = exr_get_scanlines_per_chunk(ctx, part, &lines);
     if (rv != EXR_ERR_SUCCESS || lines != 1) return fail(&ctx, path, "chunk size", rv);
     table = (int32_t *)malloc(sizeof(int32_t) * (size_t)w);
-    packed = (float *)malloc(sizeof(float) * ((size_t)w * (size_t)(L > 0 ? L : 1) * 5));
+    packed = (float *)malloc(sizeof(float) * ((size_t)w * (size_t)(L > 0 ? L : 1) * nchan));
     if (!table || !packed) {
         free(table); free(packed);
         return fail(&ctx, path, "out of memory", EXR_ERR_OUT_OF_MEMORY);
@@ -278,16 +285,17 @@ int scene_exr_write_deep(const char *path, const scene_layered *img)
             total += active_count(img, (size_t)row * w + x);
             table[x] = total;
         }
-        for (c = 0; c < 5; c++)
+        for (c = 0; c < nchan; c++)
             for (x = 0; x < w; x++) {
                 size_t p = (size_t)row * w + x, base = p * (size_t)L;
                 int n = active_count(img, p), s;
                 for (s = 0; s < n; s++)
                     packed[at++] = c < 4 ? img->color[(base + s) * 4 + rgba_slot[c]]
-                                         : img->depth[base + s];
+                                 : c == 4 ? img->depth[base + s] : img->back[base + s];
             }
         rv = exr_write_deep_scanline_chunk(ctx, part, y, packed,
-                                           (uint64_t)total * 20, (uint64_t)total * 20,
+                                           (uint64_t)total * 4 * (uint64_t)nchan,
+                                           (uint64_t)total * 4 * (uint64_t)nchan,
                                            table, (uint64_t)w * 4);
     }
     free(table);
@@ -297,6 +305,16 @@ int scene_exr_write_deep(const char *path, const scene_layered *img)
     return rv == EXR_ERR_SUCCESS ? 0 : -1;
 }
 
+int scene_exr_write_deep(const char *path, const scene_layered *img)
+{
+    return write_deep(path, img, 0);
+}
+
+int scene_exr_write_deep_volume(const char *path, const scene_layered *img)
+{
+    return write_deep(path, img, 1);
+}
+
 int scene_exr_read_deep(const char *path, scene_layered *out)
 {
     exr_context_t ctx = NULL;
@@ -304,10 +322,10 @@ int scene_exr_read_deep(const char *path, scene_layered *out)
     exr_compression_t comp;
     const exr_attr_chlist_t *chans = NULL;
     exr_result_t rv;
-    int w, h, y, x, c, pass, maxn = 0, order[5];
+    int w, h, y, x, c, pass, maxn = 0, order[6], nchan = 0, seen = 0;
     int32_t *table = NULL;
     float *packed = NULL;
-    size_t packed_cap = 0, p;
+    size_t packed_cap = 0;
 
     if (!out) return -1;
     memset(out, 0, sizeof(*out));
@@ -317,33 +335,32 @@ int scene_exr_read_deep(const char *path, scene_layered *out)
     rv = exr_get_compression(ctx, 0, &comp);
     if (rv == EXR_ERR_SUCCESS && comp != EXR_COMPRESSION_NONE) rv = EXR_ERR_FEATURE_NOT_IMPLEMENTED;
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_channels(ctx, 0, &chans);
-    if (rv == EXR_ERR_SUCCESS && chans->num_channels != 5) rv = EXR_ERR_INVALID_ATTR;
-    for (c = 0; rv == EXR_ERR_SUCCESS && c < 5; c++) {
-        order[c] = chan_index(chans->entries[c].name.str);
-        if (order[c] < 0 || chans->entries[c].pixel_type != EXR_PIXEL_FLOAT)
-            rv = EXR_ERR_INVALID_ATTR;
+    if (rv == EXR_ERR_SUCCESS) {
+        nchan = chans->num_channels;
+        if (nchan != 5 && nchan != 6) rv = EXR_ERR_INVALID_ATTR;
     }
+    /* A B G R Z, and ZBack in a file of volumes: each once, all FLOAT. */
+    for (c = 0; rv == EXR_ERR_SUCCESS && c < nchan; c++) {
+        order[c] = chan_index(chans->entries[c].name.str);
+        if (order[c] < 0 || (seen & (1 << order[c]))
+            || chans->entries[c].pixel_type != EXR_PIXEL_FLOAT)
+            rv = EXR_ERR_INVALID_ATTR;
+        else
+            seen |= 1 << order[c];
+    }
+    if (rv == EXR_ERR_SUCCESS && (seen & 31) != 31) rv = EXR_ERR_INVALID_ATTR;
     if (rv != EXR_ERR_SUCCESS)
-        return fail(&ctx, path, "not an uncompressed float A B G R Z deep file", rv);
+        return fail(&ctx, path, "not an uncompressed float A B G R Z [ZBack] deep file", rv);
     table = (int32_t *)malloc(sizeof(int32_t) * (size_t)w);
     if (!table) return fail(&ctx, path, "out of memory", EXR_ERR_OUT_OF_MEMORY);
 
     /* Pass 0 finds the largest sample count, pass 1 fills the image. */
     for (pass = 0; pass < 2 && rv == EXR_ERR_SUCCESS; pass++) {
         if (pass == 1) {
-            size_t slots = (size_t)w * h * (size_t)maxn;   /* checked below before use */
-            out->width = w;
-            out->height = h;
-            out->num_layers = maxn;
-            if (maxn > 0 && (size_t)w * h > ((size_t)-1) / 16 / (size_t)maxn) {
+            /* Colour 0, depths 1; back in depth's block for a ZBack file. */
+            if (scene_layered_alloc(out, w, h, maxn, nchan == 6)) {
                 rv = EXR_ERR_OUT_OF_MEMORY;
                 break;
-            }
-            if (maxn > 0) {
-                out->color = (float *)calloc(slots * 4, sizeof(float));
-                out->depth = (float *)malloc(slots * sizeof(float));
-                if (!out->color || !out->depth) { rv = EXR_ERR_OUT_OF_MEMORY; break; }
-                for (p = 0; p < slots; p++) out->depth[p] = 1.0f;
             }
         }
         for (y = 0; y < h && rv == EXR_ERR_SUCCESS; y++) {
@@ -364,7 +381,10 @@ int scene_exr_read_deep(const char *path, scene_layered *out)
             rv = exr_read_deep_chunk(ctx, 0, &ci, pass == 1 ? (void *)packed : NULL, table);
             if (rv != EXR_ERR_SUCCESS) break;
             total = table[w - 1];
-            if (total < 0 || (uint64_t)total * 20 != ci.packed_size) { rv = EXR_ERR_CORRUPT_CHUNK; break; }
+            if (total < 0 || (uint64_t)total * 4 * (uint64_t)nchan != ci.packed_size) {
+                rv = EXR_ERR_CORRUPT_CHUNK;
+                break;
+            }
             for (x = 0; x < w; x++) {
                 int n = table[x] - prev;
                 if (n < 0) { rv = EXR_ERR_CORRUPT_CHUNK; break; }
@@ -375,10 +395,11 @@ int scene_exr_read_deep(const char *path, scene_layered *out)
                 if (pass == 1) {
                     size_t base = ((size_t)(h - 1 - y) * w + x) * (size_t)maxn;
                     int s;
-                    for (c = 0; c < 5; c++)
+                    for (c = 0; c < nchan; c++)
                         for (s = 0; s < n; s++) {
                             float v = packed[(size_t)c * total + prev + s];
                             if (order[c] == 4) out->depth[base + s] = v;
+                            else if (order[c] == 5) out->back[base + s] = v;
                             else out->color[(base + s) * 4 + rgba_slot[order[c]]] = v;
                         }
                 }

@@ -9,6 +9,8 @@
  * Deep: deep scanline file, no compression, one sample per active
  * fragment, FLOAT channels A B G R Z, samples front to back (increasing
  * Z, the window depth) - what compositing tools expect of deep images.
+ * A file of volumes adds ZBack, each sample's exit depth (OpenEXR's
+ * channel for volumetric deep samples: the sample spans [Z, ZBack]).
  */
 #ifndef SCENE_EXR_IO_H
 #define SCENE_EXR_IO_H
@@ -25,11 +27,15 @@ int scene_exr_write_rgba(const char *path, int width, int height,
 int scene_exr_read_rgba(const char *path, int *width, int *height,
                         float **rgba, float **depth);
 
-/* Writes the active fragments of a layered image as a deep scanline file. */
+/* Writes the active fragments of a layered image as a deep scanline file
+ * (A B G R Z; img->back is not read). */
 int scene_exr_write_deep(const char *path, const scene_layered *img);
-/* Reads a deep scanline file written as above into a layered image whose
+/* The same with ZBack from img->back (-1 if it has layers but no back). */
+int scene_exr_write_deep_volume(const char *path, const scene_layered *img);
+/* Reads a deep scanline file written by either into a layered image whose
  * num_layers is the largest sample count of any pixel (empty slots colour
- * 0, depth 1).  Free with scene_layered_free(). */
+ * 0, depths 1); out->back is set (raycast.h) when the file has ZBack and
+ * samples, NULL otherwise.  Free with scene_layered_free(). */
 int scene_exr_read_deep(const char *path, scene_layered *out);
 
 #endif

@@ -240,7 +240,7 @@ int main(int argc, char **argv)
         char name[64], *p;
         snprintf(name, sizeof(name), "rank%d_layers.exr", rank);
         p = path_in(o.out, name);
-        if (p && scene_exr_write_deep(p, &mine)) fprintf(stderr, "cannot write %s\n", p);
+        if (p && scene_exr_write_deep_volume(p, &mine)) fprintf(stderr, "cannot write %s\n", p);
         free(p);
     }
     fprintf(stderr, "rank %d: %d blocks (%d empty), %d layers, %lld fragments, "
@@ -342,7 +342,7 @@ int main(int argc, char **argv)
         printf("times: rank 0 generate %.2f s, render %.2f s; reference composites %.2f s; "
                "ground truth %.2f s\n", t_gen, t_render, t_comp, t_gt);
         printf("images in %s/: ground_truth, layered, classic (.exr/.png), side_by_side.png, "
-               "rank<N>_layers.exr (deep)\n", o.out);
+               "rank<N>_layers.exr (deep, Z and ZBack)\n", o.out);
         for (r = 1; r < size; r++) scene_layered_free(&all[r]);
         free(all); free(layers); free(order); free(flats); free(flat_ptr);
         free(gt); free(lay); free(cls); free(heat);

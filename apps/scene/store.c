@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The last byte is the format: '1' front depths only, '2' with back. */
 static const char magic[8] = {'S', 'C', 'N', 'L', 'A', 'Y', 'R', '1'};
 static const uint32_t marker = 0x01020304u;
 
@@ -36,17 +37,19 @@ static size_t color_floats(int w, int h, int layers)
     return (size_t)w * (size_t)h * (size_t)layers * 4;
 }
 
-int scene_store_write(const char *path, const char *key, const scene_layered *img)
+static int write_file(const char *path, const char *key, const scene_layered *img,
+                      int with_back)
 {
     FILE *f;
     uint32_t n;
     int32_t dims[3];
     size_t nc;
+    char head[8];
     int rc;
     if (!path || !key || !img) return -1;
     n = (uint32_t)strlen(key);
     if (n >= SCENE_STORE_KEY_MAX || !sizes_ok(img->width, img->height, img->num_layers)
-        || (img->num_layers > 0 && (!img->color || !img->depth))) {
+        || (img->num_layers > 0 && (!img->color || !img->depth || (with_back && !img->back)))) {
         fprintf(stderr, "scene_store: %s: bad image or key\n", path);
         return -1;
     }
@@ -59,12 +62,25 @@ int scene_store_write(const char *path, const char *key, const scene_layered *im
     dims[0] = img->width;
     dims[1] = img->height;
     dims[2] = img->num_layers;
-    rc = put(f, magic, 1, sizeof(magic)) | put(f, &marker, sizeof(marker), 1)
+    memcpy(head, magic, sizeof(head));
+    if (with_back) head[7] = '2';
+    rc = put(f, head, 1, sizeof(head)) | put(f, &marker, sizeof(marker), 1)
        | put(f, &n, sizeof(n), 1) | put(f, key, 1, n) | put(f, dims, sizeof(dims[0]), 3)
        | put(f, img->color, sizeof(float), nc) | put(f, img->depth, sizeof(float), nc / 4);
+    if (with_back) rc |= put(f, img->back, sizeof(float), nc / 4);
     if (fclose(f) != 0) rc = -1;
     if (rc) fprintf(stderr, "scene_store: cannot write %s\n", path);
     return rc;
+}
+
+int scene_store_write(const char *path, const char *key, const scene_layered *img)
+{
+    return write_file(path, key, img, 0);
+}
+
+int scene_store_write_back(const char *path, const char *key, const scene_layered *img)
+{
+    return write_file(path, key, img, 1);
 }
 
 int scene_store_read(const char *path, const char *key, scene_layered *out)
@@ -74,7 +90,7 @@ int scene_store_read(const char *path, const char *key, scene_layered *out)
     uint32_t mark = 0, n = 0;
     int32_t dims[3];
     size_t nc;
-    int rc = -1;
+    int rc = -1, with_back = 0;
     if (!out) return -1;
     memset(out, 0, sizeof(*out));
     if (!path) return -1;
@@ -83,12 +99,14 @@ int scene_store_read(const char *path, const char *key, scene_layered *out)
         perror(path);
         return -1;
     }
-    if (get(f, head, 1, sizeof(head)) || memcmp(head, magic, sizeof(magic))
+    if (get(f, head, 1, sizeof(head)) || memcmp(head, magic, sizeof(magic) - 1)
+        || (head[7] != '1' && head[7] != '2')
         || get(f, &mark, sizeof(mark), 1) || mark != marker
         || get(f, &n, sizeof(n), 1) || n >= SCENE_STORE_KEY_MAX) {
         fprintf(stderr, "scene_store: %s is not a layered image file of this machine\n", path);
         goto done;
     }
+    with_back = head[7] == '2';
     stored = (char *)malloc((size_t)n + 1);
     if (!stored || get(f, stored, 1, n)) goto short_file;
     stored[n] = '\0';
@@ -104,17 +122,13 @@ int scene_store_read(const char *path, const char *key, scene_layered *out)
         goto done;
     }
     nc = color_floats(dims[0], dims[1], dims[2]);
-    out->width = dims[0];
-    out->height = dims[1];
-    out->num_layers = dims[2];
+    if (scene_layered_alloc(out, dims[0], dims[1], dims[2], with_back)) {
+        fprintf(stderr, "scene_store: %s: out of memory\n", path);
+        goto done;
+    }
     if (nc > 0) {
-        out->color = (float *)malloc(nc * sizeof(float));
-        out->depth = (float *)malloc(nc / 4 * sizeof(float));
-        if (!out->color || !out->depth) {
-            fprintf(stderr, "scene_store: %s: out of memory\n", path);
-            goto done;
-        }
-        if (get(f, out->color, sizeof(float), nc) || get(f, out->depth, sizeof(float), nc / 4))
+        if (get(f, out->color, sizeof(float), nc) || get(f, out->depth, sizeof(float), nc / 4)
+            || (with_back && get(f, out->back, sizeof(float), nc / 4)))
             goto short_file;
     }
     if (fgetc(f) != EOF) {
