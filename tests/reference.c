@@ -313,3 +313,131 @@ void ref_blend_fragments(IceTEnum cformat, const void *colors,
         free(f);
     }
 }
+
+/* ---- intervals ---- */
+
+int ref_interval_before(IceTEnum cformat, const ref_interval *a,
+                        const ref_interval *b)
+{
+    int c;
+    /* float compares: -0 == +0 */
+    if (a->front != b->front) {
+        return a->front < b->front;
+    }
+    if (a->back != b->back) {
+        return a->back < b->back;
+    }
+    c = memcmp(a->color, b->color, ref_color_bytes(cformat));
+    if (c != 0) {
+        return c < 0;
+    }
+    return signbit(a->front) && !signbit(b->front);
+}
+
+void ref_sort_intervals(IceTEnum cformat, ref_interval *f, int n)
+{
+    int i, j;
+    /* insertion sort: plain and stable */
+    for (i = 1; i < n; i++) {
+        ref_interval x = f[i];
+        for (j = i; j > 0 && ref_interval_before(cformat, &x, &f[j - 1]);
+             j--) {
+            f[j] = f[j - 1];
+        }
+        f[j] = x;
+    }
+}
+
+/* A sorted copy in `local` if it fits, else on the heap; NULL if out of
+ * memory. */
+static ref_interval *sorted_copy(IceTEnum cformat, const ref_interval *f,
+                                 int n, ref_interval *local, int room)
+{
+    ref_interval *s = local;
+    if (n > room) {
+        s = (ref_interval *)malloc((size_t)n * sizeof(ref_interval));
+        if (!s) {
+            return NULL;
+        }
+    }
+    if (n > 0) {
+        memcpy(s, f, (size_t)n * sizeof(ref_interval));
+    }
+    ref_sort_intervals(cformat, s, n);
+    return s;
+}
+
+void ref_blend_intervals(IceTEnum cformat, const ref_interval *f, int n,
+                         const double bg[4], double out[4])
+{
+    ref_interval local[64], *s;
+    double acc[4] = { 0.0, 0.0, 0.0, 0.0 };
+    double through = 1.0;   /* light that still gets through */
+    int i, c;
+
+    s = sorted_copy(cformat, f, n, local, 64);
+    if (!s) {
+        for (c = 0; c < 4; c++) out[c] = NAN;
+        return;
+    }
+    /* front to back */
+    for (i = 0; i < n; i++) {
+        ref_image one;
+        double col[4] = { 0.0, 0.0, 0.0, 0.0 };
+        one.width = one.height = 1;
+        one.color = col;
+        one.depth = NULL;
+        ref_image_import(&one, cformat, ICET_IMAGE_DEPTH_NONE, s[i].color,
+                         NULL);
+        for (c = 0; c < 4; c++) {
+            acc[c] += through * col[c];
+        }
+        through *= 1.0 - col[3];
+    }
+    for (c = 0; c < 4; c++) {
+        out[c] = acc[c] + through * bg[c];
+    }
+    if (s != local) {
+        free(s);
+    }
+}
+
+int ref_interval_chains(IceTEnum cformat, const ref_interval *f, int n)
+{
+    ref_interval local[64], *s;
+    int i, chains = 0;
+    s = sorted_copy(cformat, f, n, local, 64);
+    if (!s) {
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        /* a new chain unless it starts where the one before ends */
+        if (i == 0 || s[i].front != s[i - 1].back) {
+            chains++;
+        }
+    }
+    if (s != local) {
+        free(s);
+    }
+    return chains;
+}
+
+int ref_intervals_meet_across(IceTEnum cformat, const ref_interval *f,
+                              int n)
+{
+    ref_interval local[64], *s;
+    int i, across = 0;
+    s = sorted_copy(cformat, f, n, local, 64);
+    if (!s) {
+        return 0;
+    }
+    for (i = 1; i < n; i++) {
+        if (s[i].front == s[i - 1].back && s[i].rank != s[i - 1].rank) {
+            across = 1;
+        }
+    }
+    if (s != local) {
+        free(s);
+    }
+    return across;
+}

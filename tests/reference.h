@@ -201,4 +201,75 @@ void ref_random_layers(th_rng *rng, IceTEnum color_format, int width,
                        int height, int num_layers, double density,
                        void *color, float *depth);
 
+
+/* ---- intervals (early blending, DEPTH_FLOAT_INTERVAL) -------------------
+ *
+ * A fragment of a decomposed volume covers the depths [front, back] of its
+ * ray.  Library buffers hold, at element p*L + l, the raw colour and the
+ * two floats {front, back}.  The rule's order of a pixel's fragments:
+ * front (-0 == +0), then back, then the raw colour bytes (memcmp, smaller
+ * first), then a front of -0 before one of +0. */
+
+typedef struct {
+    unsigned char color[16]; /* raw colour in the format */
+    float front, back;
+    int rank;                /* the rank holding it */
+} ref_interval;
+
+/* Is a before b in the rule's order? */
+int ref_interval_before(IceTEnum color_format, const ref_interval *a,
+                        const ref_interval *b);
+/* Sorts n fragments into the rule's order (stable). */
+void ref_sort_intervals(IceTEnum color_format, ref_interval *f, int n);
+/* Colour of n fragments over bg: sorted by the rule, then blended front
+ * to back in double (acc += T*c, T *= 1 - alpha; then acc += T*bg).  f is
+ * not changed. */
+void ref_blend_intervals(IceTEnum color_format, const ref_interval *f,
+                         int n, const double bg[4], double out[4]);
+/* How many fragments remain when every two consecutive ones (rule's
+ * order) that meet (a.back == b.front) are joined: the fewest the last
+ * stage of early blending can see. */
+int ref_interval_chains(IceTEnum color_format, const ref_interval *f,
+                        int n);
+/* Whether two consecutive fragments (rule's order) of different ranks
+ * meet. */
+int ref_intervals_meet_across(IceTEnum color_format, const ref_interval *f,
+                              int n);
+
+/* A random "decomposition-like" pixel: a depth range cut into consecutive
+ * intervals [z0,z1], [z1,z2], ... sharing their float end points, with
+ * some gaps and some zero-length intervals, each given to a random rank
+ * that still has room (rank r holds at most max_layers[r]). */
+typedef struct {
+    IceTEnum color_format;   /* RGBA_UBYTE (k/255) or RGBA_FLOAT */
+    int num_ranks;
+    const int *max_layers;   /* num_ranks entries, each >= 0 */
+    int max_intervals;       /* a pixel has 0..max_intervals */
+    double density;          /* probability a pixel has any */
+    double gap;              /* probability of a gap before an interval */
+    double zero_length;      /* probability front == back */
+    int alternate;           /* consecutive intervals on different ranks
+                                whenever a different one has room, else a
+                                gap between them (a rank's own never meet
+                                unless a zero-length one lies between) */
+    int zero_between;        /* 0: never a zero-length interval Z met on
+                                both sides (X.back == Z.front == Z.back ==
+                                Y.front) by intervals X and Y that are both
+                                of other ranks than Z's; 1: allowed */
+} ref_interval_spec;
+
+/* Fills out (room for spec->max_intervals) in front order; returns the
+ * count.  Depths lie in [0, 1] (the first front is -0 now and then);
+ * colours are premultiplied with alpha > 0 and exact in the format. */
+int ref_random_intervals(th_rng *rng, const ref_interval_spec *spec,
+                         ref_interval *out);
+/* Writes one pixel's num_layers slots of rank `rank`: its fragments of f
+ * in the order given, then empty slots (alpha 0; with `garbage` the other
+ * channels nonzero and both depths NaN, else zero colour and depths 1).
+ * color: num_layers raw colours; depth: 2*num_layers floats.  Returns the
+ * rank's count (-1 if more than num_layers: nothing written then). */
+int ref_export_intervals(IceTEnum color_format, const ref_interval *f,
+                         int n, int rank, int num_layers, int garbage,
+                         void *color, float *depth);
+
 #endif /* ICET_TEST_REFERENCE_H */

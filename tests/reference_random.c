@@ -4,6 +4,7 @@
 
 #include "reference.h"
 
+#include <math.h>
 #include <string.h>
 
 /* A float in [0, 1) with 24 random bits: exact as float and as double. */
@@ -121,4 +122,169 @@ void ref_random_layers(th_rng *rng, IceTEnum color_format, int width,
             }
         }
     }
+}
+
+/* ---- intervals ---- */
+
+/* A rank with room for one more fragment (count[r] < max_layers[r]),
+ * other than `avoid` when another has room; -1 if none has. */
+static int pick_rank(th_rng *rng, const ref_interval_spec *spec,
+                     const int *count, int avoid)
+{
+    int r, choices = 0, others = 0, k;
+    for (r = 0; r < spec->num_ranks; r++) {
+        if (count[r] < spec->max_layers[r]) {
+            choices++;
+            if (r != avoid) others++;
+        }
+    }
+    if (choices == 0) {
+        return -1;
+    }
+    if (avoid < 0 || others == 0) {
+        avoid = -1;
+        others = choices;
+    }
+    k = th_rng_range(rng, 0, others - 1);
+    for (r = 0; r < spec->num_ranks; r++) {
+        if (count[r] < spec->max_layers[r] && r != avoid) {
+            if (k == 0) return r;
+            k--;
+        }
+    }
+    return -1;
+}
+
+int ref_random_intervals(th_rng *rng, const ref_interval_spec *spec,
+                         ref_interval *out)
+{
+    int count[256];
+    int want, i, prev_rank = -1, prev_zero = 0, n = 0;
+    float z;
+
+    if (spec->num_ranks < 1 || spec->num_ranks > 256) {
+        return 0;
+    }
+    memset(count, 0, sizeof(count));
+    if (!(th_rng_unit(rng) < spec->density) || spec->max_intervals < 1) {
+        return 0;
+    }
+    want = th_rng_range(rng, 1, spec->max_intervals);
+    /* where the range starts: now and then exactly 0 or -0 */
+    switch (th_rng_range(rng, 0, 5)) {
+      case 0: z = 0.0f; break;
+      case 1: z = -0.0f; break;
+      default: z = (float)(0.4 * unit24(rng)); break;
+    }
+    for (i = 0; i < want; i++) {
+        ref_interval *f = &out[n];
+        double c[4];
+        ref_image one;
+        double room = 1.0 - (double)z, len;
+        int r = pick_rank(rng, spec, count, spec->alternate ? prev_rank
+                                                            : -1);
+        int force_gap = 0;
+        if (r < 0) {
+            break;
+        }
+        if (spec->alternate && r == prev_rank) {
+            /* only the last rank has room: it does not meet itself */
+            force_gap = 1;
+        }
+        if (!spec->zero_between && prev_zero && n >= 2
+            && out[n - 2].back == out[n - 1].front
+            && out[n - 2].rank != out[n - 1].rank
+            && r != out[n - 1].rank) {
+            /* X, then Z of zero length on another rank, meeting: Y would
+             * meet Z on a third rank or X's.  Y goes to Z's rank, or a gap
+             * comes before it. */
+            const int z_rank = out[n - 1].rank;
+            if (count[z_rank] < spec->max_layers[z_rank]) {
+                r = z_rank;
+            } else {
+                force_gap = 1;
+            }
+        }
+        if (n > 0 && (force_gap || th_rng_unit(rng) < spec->gap)) {
+            /* a gap: the next front lies strictly behind the last back */
+            float next = (float)((double)z + room * 0.25 * unit24(rng));
+            if (next > z) {
+                z = next;
+            } else if (z < 1.0f) {
+                z = nextafterf(z, 2.0f);
+            }
+            room = 1.0 - (double)z;
+            if (!(z > out[n - 1].back)) {
+                /* no room for a gap: stop */
+                break;
+            }
+        }
+        if (z >= 1.0f) {
+            /* nothing left but zero-length ones at 1: stop */
+            break;
+        }
+        /* never two zero-length ones in a row: their order in a rank's
+         * list would be the caller's, not the rule's */
+        len = !prev_zero && th_rng_unit(rng) < spec->zero_length
+            ? 0.0 : room * 2.0 * unit24(rng) / (double)(want - i + 1);
+        f->front = z;
+        f->back = (float)((double)z + len);
+        if (f->back > 1.0f) f->back = 1.0f;
+        if (len > 0.0 && !(f->back > f->front)) {
+            f->back = nextafterf(f->front, 2.0f);
+        }
+        if (f->back < f->front) f->back = f->front;
+        prev_zero = !(f->back > f->front);
+        f->rank = r;
+        random_color(rng, spec->color_format, 1, c);
+        memset(f->color, 0, sizeof(f->color));
+        one.width = one.height = 1;
+        one.color = c;
+        one.depth = NULL;
+        ref_image_export(&one, spec->color_format, ICET_IMAGE_DEPTH_NONE,
+                         f->color, NULL);
+        /* the next one starts exactly here */
+        z = f->back;
+        count[r]++;
+        prev_rank = r;
+        n++;
+    }
+    return n;
+}
+
+int ref_export_intervals(IceTEnum color_format, const ref_interval *f,
+                         int n, int rank, int num_layers, int garbage,
+                         void *color, float *depth)
+{
+    size_t cb = ref_color_bytes(color_format);
+    unsigned char *cp = (unsigned char *)color;
+    int i, l = 0;
+    for (i = 0; i < n; i++) {
+        l += f[i].rank == rank;
+    }
+    if (l > num_layers) {
+        return -1;
+    }
+    l = 0;
+    for (i = 0; i < n; i++) {
+        if (f[i].rank != rank) continue;
+        memcpy(cp + cb * (size_t)l, f[i].color, cb);
+        depth[2 * l] = f[i].front;
+        depth[2 * l + 1] = f[i].back;
+        l++;
+    }
+    for (i = l; i < num_layers; i++) {
+        unsigned char *e = cp + cb * (size_t)i;
+        memset(e, garbage ? 0x5A : 0, cb);
+        /* alpha 0 makes the slot empty */
+        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+            e[3] = 0;
+        } else {
+            float zero = 0.0f;
+            memcpy(e + 12, &zero, 4);
+        }
+        depth[2 * i] = garbage ? NAN : 1.0f;
+        depth[2 * i + 1] = garbage ? NAN : 1.0f;
+    }
+    return l;
 }
