@@ -1154,6 +1154,8 @@ int t_early_blend(void)
         { ICET_IMAGE_COLOR_RGBA_UBYTE, 6, 5, LAYOUT_HALVES, 0, 0, 0, 104 },
         { ICET_IMAGE_COLOR_RGBA_FLOAT, 6, 4, LAYOUT_ONE, 1, 1, 0, 105 },
         { ICET_IMAGE_COLOR_RGBA_UBYTE, 6, 3, LAYOUT_HALVES, 0, 1, 1, 106 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 5, 4, LAYOUT_HALVES_LAST, 0, 1, 0,
+          107 },
     };
     IceTContext context = icetCreateContext(th_comm());
     size_t i;
