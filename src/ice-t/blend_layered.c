@@ -232,11 +232,9 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
                                  depth_out, b);
 }
 
-/* Adds the fragments of the runs [runs, end), records of frag-byte
- * fragments, to the frame's count of fragments blended
- * (ICET_LAYER_FRAGMENTS_BLENDED).  Only the run headers are read: a run's
- * records take active count bytes and its total of fragments. */
-static void icetCountBlended(const IceTByte *runs, const IceTByte *end,
+/* The count of fragments blended: only the run headers are read, a run's
+ * records take its active count bytes and its total of fragments. */
+void icetLayeredCountBlended(const IceTByte *runs, const IceTByte *end,
                              IceTSizeType frag)
 {
     IceTInt64 total = 0;
@@ -510,7 +508,7 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
     if (icetSparseImageHeader(out) == NULL) return out;
 
     icetLayeredReadBackground(color_format, &bg);
-    icetCountBlended(icetSparseImageRunsConst(layered),
+    icetLayeredCountBlended(icetSparseImageRunsConst(layered),
                      (const IceTByte *)header
                          + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
                      icetLayeredFragmentBytes(
@@ -588,6 +586,7 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
     const IceTByte *pf = f->pos, *pb = b->pos;
     IceTSizeType left_f = f->frags_left, left_b = b->frags_left, i;
     IceTByte *out = w->out;
+    unsigned overlap = 0;
 
     if (left_f == f->active_left && left_b == b->active_left) {
         /* One fragment a pixel on both sides (see the merge's fast path
@@ -601,6 +600,10 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
             const IceTByte *near = back_first ? y : x;
             const IceTByte *far = back_first ? x : y;
             IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
+            if (depth_bytes == 8) {
+                overlap |= (unsigned)(icetLoadF32(far + color_bytes)
+                                      < icetLoadF32(near + color_bytes + 4));
+            }
             ICET_BLEND_FRAGMENT(far, is_float, r, g, bl, a);
             ICET_BLEND_FRAGMENT(near, is_float, r, g, bl, a);
             icetStoreBlended(out, r, g, bl, a, is_float);
@@ -620,6 +623,7 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
             IceTSizeType nb = icetLoadLayerCount(pb);
             const IceTByte *sf, *sb, *ef, *eb, *near = NULL;
             IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
+            IceTFloat behind_front = 2.0f;  /* behind every depth */
             if (nf > left_f) nf = left_f;   /* corrupt: clamp */
             if (nb > left_b) nb = left_b;
             left_f -= nf;
@@ -636,13 +640,31 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
                 near = sf;
             }
             while (ef > sf && eb > sb) {
-                const IceTByte *lf = ef - frag, *lb = eb - frag;
+                const IceTByte *lf = ef - frag, *lb = eb - frag, *take;
                 if (icetFragmentBefore(lb, lf, color_bytes, depth_bytes)) {
-                    ICET_BLEND_FRAGMENT(lf, is_float, r, g, bl, a);
+                    take = lf;
                     ef = lf;
                 } else {
-                    ICET_BLEND_FRAGMENT(lb, is_float, r, g, bl, a);
+                    take = lb;
                     eb = lb;
+                }
+                if (depth_bytes == 8) {
+                    /* Intervals of the two lists, in blend order: the one
+                     * blended before lies behind this one's back. */
+                    overlap |= (unsigned)(behind_front
+                                  < icetLoadF32(take + color_bytes + 4));
+                    behind_front = icetLoadF32(take + color_bytes);
+                }
+                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a);
+            }
+            if (depth_bytes == 8) {
+                /* The other list's rest starts in front of the last one
+                 * blended. */
+                const IceTByte *rest = ef > sf ? ef - frag
+                                     : eb > sb ? eb - frag : NULL;
+                if (rest != NULL) {
+                    overlap |= (unsigned)(behind_front
+                                  < icetLoadF32(rest + color_bytes + 4));
                 }
             }
             while (ef > sf) {
@@ -668,6 +690,7 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
     f->frags_left = left_f;
     b->frags_left = left_b;
     w->out = out;
+    if (overlap) icetLayeredNoteOverlap();
 }
 
 #define ICETCC_FUNCTION        icetMergeBlendUByte
@@ -764,8 +787,8 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     is_float = icetColorFormatBytes(color_format) == 16;
     with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
     runs = icetSparseImageRuns(out);
-    icetCountBlended(front->pos, front->end, front->unit);
-    icetCountBlended(back->pos, back->end, back->unit);
+    icetLayeredCountBlended(front->pos, front->end, front->unit);
+    icetLayeredCountBlended(back->pos, back->end, back->unit);
     icetTimingLayerMergeBegin();
     n = width*height;
     switch ((depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL ? 4 : 0)

@@ -224,6 +224,12 @@ IceTBoolean icetLayeredOverlapped(void)
     return frame != NULL && frame->overlapped;
 }
 
+void icetLayeredNoteOverlap(void)
+{
+    IceTFrameState *frame = icetFrameState();
+    if (frame != NULL) frame->overlapped = ICET_TRUE;
+}
+
 void icetLayeredSetOverflowCheck(IceTBoolean check)
 {
     IceTFrameState *frame = icetFrameState();
@@ -327,10 +333,7 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         b->frags_left = left_b - k;
         w->out = out;
         w->frags += frags;
-        if (overlap) {
-            IceTFrameState *frame = icetFrameState();
-            if (frame != NULL) frame->overlapped = ICET_TRUE;
-        }
+        if (overlap) icetLayeredNoteOverlap();
         return;
     }
 
@@ -444,13 +447,11 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
     b->frags_left = left_b;
     w->out = out;
     w->frags += frags;
-    if (overflow || overlap) {
+    if (overflow) {
         IceTFrameState *frame = icetFrameState();
-        if (frame != NULL) {
-            if (overflow) frame->overflowed = ICET_TRUE;
-            if (overlap) frame->overlapped = ICET_TRUE;
-        }
+        if (frame != NULL) frame->overflowed = ICET_TRUE;
     }
+    if (overlap) icetLayeredNoteOverlap();
 }
 
 #define ICETCC_FUNCTION      icetCompositeSparseLayeredUByte

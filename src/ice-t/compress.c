@@ -201,7 +201,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
 }
 
 /* Intervals (DEPTH_FLOAT_INTERVAL, two floats a fragment): the pixel's
- * fragments up to its first empty one, each checked (0 <= front <= back
+ * fragments up to its first empty one, each checked (0 <= front < back
  * <= 1, front not before the previous back) and blended into the one
  * before when it starts exactly where that one ends: early blending
  * within a rank's own list (doc/layered.md), so what is sent is already
@@ -229,7 +229,11 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutInterval(IceTByte *out,
                      : color[alpha_offset] == 0) {
             break;
         }
-        if (!(front >= 0.0f && front <= back && back <= 1.0f)) {
+        if (!(front >= 0.0f && front < back && back <= 1.0f)) {
+            /* A piece crossed over no length has no opacity: an active
+             * fragment of zero length is not from a decomposition, and
+             * where two fragments meet at its depth no rule could place
+             * it exactly (doc/layered.md). */
             *findings |= ICET_FOUND_BAD_DEPTH;
         } else if (rec != first && front < prev_back) {
             *findings |= ICET_FOUND_OVERLAP;
@@ -537,7 +541,8 @@ static void icetCompressWalkLayered(const IceTImage image,
     if (findings & ICET_FOUND_BAD_DEPTH) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: a fragment has a depth that"
                        " is NaN or outside [0, 1]%s.", who,
-                       interval ? ", or a back depth before its front" : "");
+                       interval ? ", or a back depth not behind its front"
+                                  " (zero-length or reversed interval)" : "");
     }
     if (findings & ICET_FOUND_BAD_ORDER) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: the fragments of a pixel"

@@ -184,6 +184,12 @@ static void icetDecompressLayered(const IceTSparseImage compressed_image,
         if (depth_out == NULL) return;
         depth_out += (size_t)offset*pixel_size;
     }
+    icetLayeredCountBlended(icetSparseImageRunsConst(compressed_image),
+                            (const IceTByte *)header
+                                + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
+                            icetLayeredFragmentBytes(
+                                color_format,
+                                (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]));
     icetTimingBlendBegin();
     done = icetDecodeLayered(color_format,
                              (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX],

@@ -278,9 +278,12 @@ ICET_ALWAYS_INLINE void icetFragmentAbsorb(IceTByte *a,
         memcpy(x, a, 16);
         memcpy(y, b, 16);
     } else {
+        /* Bytes are unsigned channel values (IceTByte is signed). */
+        const IceTUByte *ua = (const IceTUByte *)a;
+        const IceTUByte *ub = (const IceTUByte *)b;
         for (i = 0; i < 4; i++) {
-            x[i] = (IceTFloat)a[i]/255.0f;
-            y[i] = (IceTFloat)b[i]/255.0f;
+            x[i] = (IceTFloat)ua[i]/255.0f;
+            y[i] = (IceTFloat)ub[i]/255.0f;
         }
     }
     keep = 1.0f - x[3];
@@ -288,7 +291,8 @@ ICET_ALWAYS_INLINE void icetFragmentAbsorb(IceTByte *a,
     if (color_bytes == 16) {
         memcpy(a, x, 16);
     } else {
-        for (i = 0; i < 4; i++) a[i] = icetLayeredToUByte(x[i]);
+        IceTUByte *ua = (IceTUByte *)a;
+        for (i = 0; i < 4; i++) ua[i] = icetLayeredToUByte(x[i]);
     }
     memcpy(a + color_bytes + 4, b + color_bytes + 4, 4);
 }
@@ -308,8 +312,16 @@ ICET_ALWAYS_INLINE int icetFragmentsMeet(const IceTByte *a,
 void icetLayeredCanonicalize(IceTByte *runs, const IceTByte *end,
                              IceTSizeType color_bytes);
 
-/* Overlapping intervals met in a merge (composite.c): noted in the frame
- * state, cleared at the start of a layered frame and read at its end. */
+/* Overlapping intervals met in a merge (composite.c, blend_layered.c):
+ * noted in the frame state, cleared at the start of a layered frame and
+ * read at its end. */
 IceTBoolean icetLayeredOverlapped(void);
+void icetLayeredNoteOverlap(void);
+
+/* Adds the fragments of the runs [runs, end), records of frag-byte
+ * fragments, to the frame's ICET_LAYER_FRAGMENTS_BLENDED (blend_layered.c;
+ * every final blend calls it). */
+void icetLayeredCountBlended(const IceTByte *runs, const IceTByte *end,
+                             IceTSizeType frag);
 
 #endif /* ICET_LAYERED_PRIVATE_H */

@@ -158,9 +158,14 @@ int wl_block_fragment(const wl_scene *s, int b, int x, int y, float rgba[4],
     }
     rgba[3] = (float)alpha;
     *depth = (float)scene_camera_depth(&s->cam, entry);
-    if (back) {
-        *back = (float)scene_camera_depth(&s->cam, exit_pt);
-        if (*back < *depth) *back = *depth;   /* rounding of a thin cut */
+    {
+        const float leave = (float)scene_camera_depth(&s->cam, exit_pt);
+        /* A ray that grazes the block (an edge or a corner) crosses it
+         * over no length at float depth resolution: no fragment (a
+         * zero-length one is not valid early-blending input, and the
+         * layered and classic modes see the same fragments). */
+        if (!(leave > *depth)) return 0;
+        if (back) *back = leave;
     }
     return 1;
 }

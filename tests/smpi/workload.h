@@ -65,7 +65,8 @@ void wl_scene_free(wl_scene *s);
 void wl_block_rect(const wl_scene *s, int b, int rect[4]);
 
 /* The fragment of block b at pixel (x, y): 1 and its colour and depth, or
- * 0 if the ray misses the block.  back (may be NULL) gets the depth where
+ * 0 if the ray misses the block (or crosses it over no length at float
+ * depth resolution).  back (may be NULL) gets the depth where
  * the ray leaves the block: computed as the neighbour behind computes its
  * entry (the same face, the same operations), so the two are equal bit
  * for bit and early blending joins them. */
