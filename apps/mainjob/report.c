@@ -72,11 +72,13 @@ double mj_layered_bound(int fragments, int float_colour)
  * of k fragments that meet takes k - 1 early blends and one final blend
  * where late blending takes k final ones, each rounding alike in float, so
  * the float bound is the same.  In bytes each early blend rounds its
- * result to a byte once more (0.5/255), at most n - 1 of them. */
+ * colour and its alpha to a byte once more (0.5/255 each), at most n - 1
+ * of them, and an error in alpha carries into the colour of what is
+ * blended over it: (n - 1)/255 more, as doc/layered.md derives. */
 double mj_early_bound(int fragments, int float_colour)
 {
     double b = mj_layered_bound(fragments, float_colour);
-    if (!float_colour && fragments > 1) b += 0.5 * (fragments - 1) / 255.0;
+    if (!float_colour && fragments > 1) b += (fragments - 1) / 255.0;
     return b;
 }
 
