@@ -441,3 +441,103 @@ int ref_intervals_meet_across(IceTEnum cformat, const ref_interval *f,
     }
     return across;
 }
+
+int ref_intervals_valid(IceTEnum cformat, const ref_interval *f, int n)
+{
+    ref_interval local[64], *s;
+    int i, ok = 1;
+    s = sorted_copy(cformat, f, n, local, 64);
+    if (!s) {
+        return 0;
+    }
+    for (i = 0; i < n && ok; i++) {
+        /* written so that NaN fails */
+        if (!(s[i].front >= 0.0f && s[i].front < s[i].back
+              && s[i].back <= 1.0f)) {
+            ok = 0;
+        } else if (i > 0 && !(s[i].front >= s[i - 1].back)) {
+            ok = 0;
+        }
+    }
+    if (s != local) {
+        free(s);
+    }
+    return ok;
+}
+
+/* Parity union-find over the pixel's ranks: root of x, and in *parity
+ * whether x's side differs from its root's. */
+static int side_find(int *parent, unsigned char *odd, int x, int *parity)
+{
+    int p = 0;
+    while (parent[x] != x) {
+        p ^= odd[x];
+        x = parent[x];
+    }
+    *parity = p;
+    return x;
+}
+
+int ref_intervals_join_forced(IceTEnum cformat, const ref_interval *f,
+                              int n)
+{
+    ref_interval local[64], *s;
+    int lrank[64], lparent[64];
+    unsigned char lodd[64];
+    int *rank = lrank, *parent = lparent;
+    unsigned char *odd = lodd;
+    int i, k, distinct = 0, forced = 0;
+
+    s = sorted_copy(cformat, f, n, local, 64);
+    if (!s) {
+        return 0;
+    }
+    if (n > 64) {
+        rank = (int *)malloc((size_t)n * sizeof(int));
+        parent = (int *)malloc((size_t)n * sizeof(int));
+        odd = (unsigned char *)malloc((size_t)n);
+        if (!rank || !parent || !odd) {
+            forced = 0;
+            goto done;
+        }
+    }
+    /* vertices: the distinct ranks of the pixel */
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < distinct && rank[k] != s[i].rank; k++) {
+        }
+        if (k == distinct) {
+            rank[distinct] = s[i].rank;
+            parent[distinct] = distinct;
+            odd[distinct] = 0;
+            distinct++;
+        }
+    }
+    /* an edge for every meeting pair: its two ranks on different sides */
+    for (i = 1; i < n && !forced; i++) {
+        int a, b, ra, rb, pa, pb;
+        if (!(s[i].front == s[i - 1].back)) {
+            continue;
+        }
+        for (a = 0; rank[a] != s[i - 1].rank; a++) {
+        }
+        for (b = 0; rank[b] != s[i].rank; b++) {
+        }
+        ra = side_find(parent, odd, a, &pa);
+        rb = side_find(parent, odd, b, &pb);
+        if (ra == rb) {
+            /* same side already (a self-loop is a == b): an odd cycle */
+            forced = pa == pb;
+        } else {
+            parent[rb] = ra;
+            odd[rb] = (unsigned char)(pa ^ pb ^ 1);
+        }
+    }
+done:
+    if (rank != lrank) free(rank);
+    if (parent != lparent) free(parent);
+    if (odd != lodd) free(odd);
+    if (s != local) {
+        free(s);
+    }
+    return forced;
+}

@@ -235,11 +235,29 @@ int ref_interval_chains(IceTEnum color_format, const ref_interval *f,
  * meet. */
 int ref_intervals_meet_across(IceTEnum color_format, const ref_interval *f,
                               int n);
+/* Valid early-blending input: every fragment 0 <= front < back <= 1 (no
+ * NaN, no zero length) and, in the rule's order, every front at or behind
+ * the previous back (so no overlap, within a rank or across ranks). */
+int ref_intervals_valid(IceTEnum color_format, const ref_interval *f,
+                        int n);
+/* Whether some meeting pair of the pixel is joined before the last merge
+ * whatever the strategy: the last stage either blends a fully merged list
+ * or merges two lists, each of a group of ranks, that together hold the
+ * pixel.  Joins all wait for that last merge only if the ranks split into
+ * two groups such that every meeting pair has one fragment in each; so
+ * this is 1 iff the graph with the ranks as vertices and an edge for every
+ * meeting pair is not bipartite: a rank's own fragments meet (a loop,
+ * joined by the encoder) or the meetings close an odd cycle of ranks (0,
+ * 1, 2, 0).  Valid input (no zero lengths) assumed: then only fragments
+ * consecutive in the rule's order meet. */
+int ref_intervals_join_forced(IceTEnum color_format, const ref_interval *f,
+                              int n);
 
 /* A random "decomposition-like" pixel: a depth range cut into consecutive
- * intervals [z0,z1], [z1,z2], ... sharing their float end points, with
- * some gaps and some zero-length intervals, each given to a random rank
- * that still has room (rank r holds at most max_layers[r]). */
+ * intervals [z0,z1], [z1,z2], ... of nonzero length sharing their float
+ * end points, with some gaps, each given to a random rank that still has
+ * room (rank r holds at most max_layers[r]).  Never a zero-length
+ * interval: that is invalid input (doc/layered.md, "Early blending"). */
 typedef struct {
     IceTEnum color_format;   /* RGBA_UBYTE (k/255) or RGBA_FLOAT */
     int num_ranks;
@@ -247,19 +265,15 @@ typedef struct {
     int max_intervals;       /* a pixel has 0..max_intervals */
     double density;          /* probability a pixel has any */
     double gap;              /* probability of a gap before an interval */
-    double zero_length;      /* probability front == back */
     int alternate;           /* consecutive intervals on different ranks
                                 whenever a different one has room, else a
-                                gap between them (a rank's own never meet
-                                unless a zero-length one lies between) */
-    int zero_between;        /* 0: never a zero-length interval Z met on
-                                both sides (X.back == Z.front == Z.back ==
-                                Y.front) by intervals X and Y that are both
-                                of other ranks than Z's; 1: allowed */
+                                gap between them (a rank's own never
+                                meet) */
 } ref_interval_spec;
 
 /* Fills out (room for spec->max_intervals) in front order; returns the
- * count.  Depths lie in [0, 1] (the first front is -0 now and then);
+ * count.  Depths lie in [0, 1] (the first front is -0 now and then),
+ * front < back always (ref_intervals_valid holds);
  * colours are premultiplied with alpha > 0 and exact in the format. */
 int ref_random_intervals(th_rng *rng, const ref_interval_spec *spec,
                          ref_interval *out);

@@ -159,7 +159,7 @@ int ref_random_intervals(th_rng *rng, const ref_interval_spec *spec,
                          ref_interval *out)
 {
     int count[256];
-    int want, i, prev_rank = -1, prev_zero = 0, n = 0;
+    int want, i, prev_rank = -1, n = 0;
     float z;
 
     if (spec->num_ranks < 1 || spec->num_ranks > 256) {
@@ -191,20 +191,6 @@ int ref_random_intervals(th_rng *rng, const ref_interval_spec *spec,
             /* only the last rank has room: it does not meet itself */
             force_gap = 1;
         }
-        if (!spec->zero_between && prev_zero && n >= 2
-            && out[n - 2].back == out[n - 1].front
-            && out[n - 2].rank != out[n - 1].rank
-            && r != out[n - 1].rank) {
-            /* X, then Z of zero length on another rank, meeting: Y would
-             * meet Z on a third rank or X's.  Y goes to Z's rank, or a gap
-             * comes before it. */
-            const int z_rank = out[n - 1].rank;
-            if (count[z_rank] < spec->max_layers[z_rank]) {
-                r = z_rank;
-            } else {
-                force_gap = 1;
-            }
-        }
         if (n > 0 && (force_gap || th_rng_unit(rng) < spec->gap)) {
             /* a gap: the next front lies strictly behind the last back */
             float next = (float)((double)z + room * 0.25 * unit24(rng));
@@ -219,22 +205,19 @@ int ref_random_intervals(th_rng *rng, const ref_interval_spec *spec,
                 break;
             }
         }
-        if (z >= 1.0f) {
-            /* nothing left but zero-length ones at 1: stop */
+        if (!(z < 1.0f)) {
+            /* no room left for an interval of nonzero length: stop */
             break;
         }
-        /* never two zero-length ones in a row: their order in a rank's
-         * list would be the caller's, not the rule's */
-        len = !prev_zero && th_rng_unit(rng) < spec->zero_length
-            ? 0.0 : room * 2.0 * unit24(rng) / (double)(want - i + 1);
+        len = room * 2.0 * unit24(rng) / (double)(want - i + 1);
         f->front = z;
         f->back = (float)((double)z + len);
         if (f->back > 1.0f) f->back = 1.0f;
-        if (len > 0.0 && !(f->back > f->front)) {
+        if (!(f->back > f->front)) {
+            /* never zero length (invalid input): at least one float step,
+             * which z < 1 leaves room for */
             f->back = nextafterf(f->front, 2.0f);
         }
-        if (f->back < f->front) f->back = f->front;
-        prev_zero = !(f->back > f->front);
         f->rank = r;
         random_color(rng, spec->color_format, 1, c);
         memset(f->color, 0, sizeof(f->color));

@@ -3,10 +3,12 @@
  * against the serial double reference of tests/reference.c.
  *
  * Scenes are decomposition-like (ref_random_intervals): per pixel a depth
- * range cut into consecutive intervals sharing their float end points,
- * with gaps and zero-length intervals, dealt to random ranks (at most L_r
- * a rank, L_r differing per rank, empty slots behind alpha 0 holding
- * garbage and NaN depths).  Every rank remakes the scene from its seed.
+ * range cut into consecutive intervals of nonzero length sharing their
+ * float end points, with gaps, dealt to random ranks (at most L_r a rank,
+ * L_r differing per rank, empty slots behind alpha 0 holding garbage and
+ * NaN depths).  Every rank remakes the scene from its seed and checks it
+ * is valid input (ref_intervals_valid: 0 <= front < back <= 1, nothing
+ * overlapping).
  *
  * Each scene runs with SEQUENTIAL and every single-image strategy, and
  * with DIRECT, SPLIT, REDUCE (one single-image strategy by seed) and
@@ -20,43 +22,39 @@
  *  - late (DEPTH_FLOAT, the fronts): within the late bound of
  *    ref_blend_fragments (FLOAT n*2^-21; UBYTE 0.5/255 + 1e-6), the same
  *    depth;
- *  - ICET_LAYER_FRAGMENTS_BLENDED summed over the ranks: late = every
- *    fragment; chains <= early <= late, where chains is what is left when
- *    every meeting pair is joined; early < late at >= 2 ranks when some
- *    fragments of different ranks meet (the "across" scenes have no
- *    meetings within a rank, so only the merges can join them).
+ *  - ICET_LAYER_FRAGMENTS_BLENDED summed over the ranks (the inputs of the
+ *    final blends, doc/layered.md "Cost"): late = every fragment;
+ *    chains <= early <= late, where chains is what is left when every
+ *    meeting pair is joined.  Where the final blend is a pass of its own
+ *    over fully merged lists (1 rank, DIRECT, VTREE, a coloured
+ *    background) early = chains.  Where the last merge of a piece blends
+ *    in the same pass (SEQUENTIAL with the single-image strategies, SPLIT,
+ *    REDUCE, transparent background) it counts both its inputs, so early <
+ *    late is asserted only where some meeting pair must be joined before
+ *    that merge whatever the strategy (ref_intervals_join_forced: a rank's
+ *    own fragments meet, or meetings close an odd cycle of ranks, which
+ *    takes 3 ranks); at 2 ranks with meetings only across ranks early =
+ *    late there.
  * The counts are configurations of their own ("...:
  * ICET_LAYER_FRAGMENTS_BLENDED"), apart from the colours.
  * Then icetDrawFrame with a layered callback and intervals (SEQUENTIAL,
- * REDUCE, VTREE: the bound, and the bits of icetCompositeLayeredImage); a
- * zero-length fragment between meeting fragments of other ranks; the
- * errors (at 1-4 ranks: bad depths and overlap in one rank's list on that
- * rank, overlap across ranks on every rank with the pixels still blended,
+ * REDUCE, VTREE: the bound, and the bits of icetCompositeLayeredImage);
+ * the errors (at 1-4 ranks): bad depths and overlap in one rank's list on
+ * that rank, zero-length fragments (invalid input: alone, meeting a
+ * fragment of the same rank, at the depth where fragments of other ranks
+ * meet, and scattered over a random scene) on the rank that has them,
+ * every output pixel written and the pixels without one still right;
+ * overlap across ranks on every rank with the pixels still blended;
  * Z_BUFFER and classic frames refusing intervals, ICET_DEPTH_FORMAT
- * reading 0xD0F2, DEPTH_FLOAT frames unchanged after interval frames); the
+ * reading 0xD0F2, DEPTH_FLOAT frames unchanged after interval frames; the
  * layer-count overflow rule after early blending.
  *
- * Library bugs these checks report (found at commit addf8c1; the checks
- * stay, failing, until the library is fixed):
- *  1. UBYTE early blends read colour bytes as signed IceTByte
- *     (icetFragmentAbsorb): a channel of 128 or more counts as negative,
- *     so every early-blended UBYTE pixel with such a byte is wrong (the
- *     "ubyte" frames, icetDrawFrame; t_early_bytes has the bytes).
- *  2. ICET_LAYER_FRAGMENTS_BLENDED misses the final blends done while
- *     decompressing a layered image (one rank, DIRECT, VTREE, coloured
- *     backgrounds, frames whose counts may overflow): 0 or too few, late
- *     and early.
- *  3. Overlap across ranks met only in a final merge-and-blend raises no
- *     ICET_INVALID_VALUE (SEQUENTIAL with every single-image strategy,
- *     SPLIT, REDUCE: at 2 ranks always, at more when only two ranks'
- *     fragments overlap).
- *  4. A zero-length fragment at the point where two fragments of other
- *     ranks meet: the two are joined first (in the encoder, or in a merge
- *     without the zero-length one's rank), so it lands behind them, and an
- *     overlap is reported for valid input (zero_between_case).
- *  5. At 2 ranks with meetings only across ranks the last stage blends
- *     every fragment (the only merge is the final merge-and-blend, which
- *     joins nothing before it counts): early == late, not early < late. */
+ * History: written at commit addf8c1, where these checks found library
+ * bugs fixed in 43a803d (UBYTE early blends reading colour bytes as
+ * signed; no fragment count from the decompress path; no overlap report
+ * from a final merge-and-blend), and a rule question settled there: a
+ * zero-length fragment where two fragments of other ranks meet cannot be
+ * placed by any merge order, so zero-length fragments are invalid input. */
 
 #include "harness.h"
 #include "reference.h"
@@ -170,6 +168,8 @@ static int my_tile(const tiles *t)
 typedef struct {
     int n;
     ref_interval f[MAX_FRAGS];
+    int zero;            /* holds a zero-length fragment (invalid input:
+                            the pixel's result is unspecified) */
 } pixel;
 
 typedef struct {
@@ -177,8 +177,8 @@ typedef struct {
     int width, height;
     int layout;
     int colored_bg;
-    int across;          /* meetings only across ranks: alternate ranks,
-                            no zero-length intervals */
+    int across;          /* meetings only across ranks: consecutive
+                            intervals on different ranks */
     int interlace;
     unsigned long long seed;
 } early_case;
@@ -229,7 +229,8 @@ static int scene_buffers(scene *s, IceTEnum cf)
     return 1;
 }
 
-static int scene_make(const early_case *c, scene *s)
+/* The scene's pixels (every rank the same), no buffers yet. */
+static int scene_generate(const early_case *c, scene *s)
 {
     const int ranks = th_size();
     ref_interval_spec spec;
@@ -257,13 +258,84 @@ static int scene_make(const early_case *c, scene *s)
     spec.max_intervals = total < MAX_FRAGS ? total : MAX_FRAGS;
     spec.density = 0.85;
     spec.gap = c->across ? 0.15 : 0.25;
-    spec.zero_length = c->across ? 0.0 : 0.2;
     spec.alternate = c->across;
-    spec.zero_between = 0;      /* zero_between_case() has that one */
     for (p = 0; p < c->width*c->height; p++) {
         s->px[p].n = ref_random_intervals(&rng, &spec, s->px[p].f);
     }
-    return scene_buffers(s, c->color_format);
+    return 1;
+}
+
+static int scene_make(const early_case *c, scene *s)
+{
+    return scene_generate(c, s) && scene_buffers(s, c->color_format);
+}
+
+/* ---- the reference's own helpers, on hand-made pixels ---- */
+
+/* Consecutive fragments 1/16 long, meeting, of the ranks given (-1: a gap
+ * of 1/16 instead); colours irrelevant here. */
+static int hand_pixel(const int *ranks, int n, ref_interval *f)
+{
+    float z = 0.0f;
+    int i, m = 0;
+    for (i = 0; i < n; i++) {
+        if (ranks[i] < 0) {
+            z += 1.0f/16.0f;
+            continue;
+        }
+        memset(f[m].color, 0, sizeof(f[m].color));
+        f[m].color[3] = 1;
+        f[m].front = z;
+        f[m].back = z + 1.0f/16.0f;
+        f[m].rank = ranks[i];
+        z = f[m].back;
+        m++;
+    }
+    return m;
+}
+
+static void reference_helpers(void)
+{
+    static const struct {
+        int ranks[8], n, forced;
+    } cases[] = {
+        { { 0, 1, 0, 1 }, 4, 0 },           /* alternating: 2 groups */
+        { { 0, 0 }, 2, 1 },                 /* a rank's own meet */
+        { { 0, 1, 2 }, 3, 0 },              /* a path */
+        { { 0, 1, 2, 0 }, 4, 1 },           /* odd cycle 0-1-2-0 */
+        { { 0, 1, 2, 3, 0 }, 5, 0 },        /* even cycle */
+        { { 0, 1, -1, 1, 2, -1, 2, 0 }, 8, 1 }, /* the cycle over gaps */
+        { { 0, -1, 0 }, 3, 0 },             /* own, but a gap between */
+    };
+    ref_interval f[8];
+    size_t i;
+    th_config("early: reference helpers (ref_intervals_join_forced,"
+              " ref_intervals_valid) on hand-made pixels");
+    for (i = 0; i < sizeof(cases)/sizeof(cases[0]); i++) {
+        const int n = hand_pixel(cases[i].ranks, cases[i].n, f);
+        TH_CHECK(ref_intervals_join_forced(ICET_IMAGE_COLOR_RGBA_UBYTE, f, n)
+                 == cases[i].forced, "case %d: join forced should be %d",
+                 (int)i, cases[i].forced);
+        TH_CHECK(ref_intervals_valid(ICET_IMAGE_COLOR_RGBA_UBYTE, f, n),
+                 "case %d: should be valid", (int)i);
+    }
+    /* zero length, reversed, overlapping: not valid */
+    {
+        const int r[2] = { 0, 1 };
+        int n = hand_pixel(r, 2, f);
+        f[1].back = f[1].front;
+        TH_CHECK(!ref_intervals_valid(ICET_IMAGE_COLOR_RGBA_UBYTE, f, n),
+                 "a zero-length fragment passes as valid");
+        n = hand_pixel(r, 2, f);
+        f[0].back = 0.1f;
+        TH_CHECK(!ref_intervals_valid(ICET_IMAGE_COLOR_RGBA_UBYTE, f, n),
+                 "an overlap passes as valid");
+        n = hand_pixel(r, 2, f);
+        f[0].front = NAN;
+        TH_CHECK(!ref_intervals_valid(ICET_IMAGE_COLOR_RGBA_UBYTE, f, n),
+                 "a NaN front passes as valid");
+    }
+    th_config_end();
 }
 
 /* ---- checks ---- */
@@ -330,7 +402,19 @@ static void print_pixel(IceTEnum cf, const pixel *q)
     }
 }
 
-/* Checks the tile pixels of img (tile columns x0 .. x0 + tw - 1). */
+/* A pixel whose result is unspecified (invalid input) is still written:
+ * finite colour channels and depth in [0, 1]. */
+static int written(const double got[4], const float *depth)
+{
+    int ch;
+    for (ch = 0; ch < 4; ch++) {
+        if (!(got[ch] >= 0.0 && got[ch] <= 1.0)) return 0;
+    }
+    return depth == NULL || (*depth >= 0.0f && *depth <= 1.0f);
+}
+
+/* Checks the tile pixels of img (tile columns x0 .. x0 + tw - 1); pixels
+ * marked zero only for being written. */
 static void check_tile(const early_case *c, const scene *s, IceTImage img,
                        const float bg[4], int x0, int tw, int early,
                        const char *what)
@@ -339,7 +423,7 @@ static void check_tile(const early_case *c, const scene *s, IceTImage img,
     const float *depth = icetImageGetDepthFormat(img) == ICET_IMAGE_DEPTH_FLOAT
                        ? icetImageGetDepthcf(img) : NULL;
     double bgd[4], worst = -1.0;
-    int p, ch, bad = -1, bad_depth = -1;
+    int p, ch, bad = -1, bad_depth = -1, unwritten = -1;
     double bad_got[4] = { 0, 0, 0, 0 }, bad_want[4] = { 0, 0, 0, 0 };
     double bad_bound = 0.0;
     int bad_n = 0;
@@ -351,6 +435,13 @@ static void check_tile(const early_case *c, const scene *s, IceTImage img,
         double want[4], got[4], bound, err = 0.0;
         float front = 1.0f;
         int k;
+        if (q->zero) {
+            got_color(cf, img, p, got);
+            if (!written(got, depth ? depth + p : NULL) && unwritten < 0) {
+                unwritten = p;
+            }
+            continue;
+        }
         if (early) ref_blend_intervals(cf, q->f, q->n, bgd, want);
         else late_reference(cf, q->f, q->n, bgd, want);
         bound = early ? early_bound(cf, q->n) : late_bound(cf, q->n);
@@ -384,6 +475,12 @@ static void check_tile(const early_case *c, const scene *s, IceTImage img,
     TH_CHECK(bad_depth < 0, "%s: tile pixel %d has depth %.9g, not its"
              " front-most fragment's", what, bad_depth,
              bad_depth >= 0 && depth ? depth[bad_depth] : 0.0);
+    if (!TH_CHECK(unwritten < 0, "%s: tile pixel %d, with a zero-length"
+                  " fragment (unspecified result), is not written: colour"
+                  " or depth outside [0, 1]", what, unwritten)) {
+        print_pixel(cf, &s->px[(unwritten/tw)*c->width + x0
+                               + unwritten % tw]);
+    }
 }
 
 /* Sum over the ranks of this rank's ICET_LAYER_FRAGMENTS_BLENDED. */
@@ -403,9 +500,10 @@ static long long blended_sum(void)
 }
 
 /* One frame of the scene and its checks; returns the fragments blended
- * over all ranks. */
+ * over all ranks.  bad_rank (or -1) holds zero-length fragments: it must
+ * raise ICET_INVALID_VALUE, the others nothing. */
 static long long frame(const early_case *c, const scene *s, const tiles *t,
-                       int early)
+                       int early, int bad_rank)
 {
     const float *bg = c->colored_bg ? bg_colored : bg_clear;
     const int L = s->layers[th_rank()];
@@ -417,7 +515,8 @@ static long long frame(const early_case *c, const scene *s, const tiles *t,
                                     L > 0 ? (early ? s->depth2 : s->depth1)
                                           : NULL,
                                     L, NULL, NULL, NULL, bg);
-    TH_CHECK_NO_ICET_ERROR();
+    TH_CHECK_ICET_ERROR(th_rank() == bad_rank ? ICET_INVALID_VALUE
+                                              : ICET_NO_ERROR);
     if (mine < 0) {
         TH_CHECK(icetImageIsNull(img), "%s: a non-display rank got an image",
                  early ? "early" : "late");
@@ -431,19 +530,45 @@ static long long frame(const early_case *c, const scene *s, const tiles *t,
     return blended_sum();
 }
 
+/* The final blend is a pass of its own over fully merged lists: one
+ * rank, DIRECT and VTREE (they decompress the merged image), or a
+ * background that fills empty pixels (doc/layered.md: such frames keep the
+ * two passes).  Otherwise the strategy's last merge of a piece blends in
+ * the same pass and counts both of its inputs. */
+static int final_blend_alone(int k, int colored_bg)
+{
+    IceTEnum strategy = k < NUM_SI_LIST ? ICET_STRATEGY_SEQUENTIAL
+                                        : multi_list[k - NUM_SI_LIST];
+    return th_size() == 1 || colored_bg || strategy == ICET_STRATEGY_DIRECT
+        || strategy == ICET_STRATEGY_VTREE;
+}
+
 static void run_case(const early_case *c)
 {
     scene s;
     tiles t;
     long long total = 0, chains = 0;
-    int across = 0, p, k;
+    int across = 0, forced = 0, invalid = -1, p, k;
     const int ok = scene_make(c, &s);
     for (p = 0; ok && p < c->width*c->height; p++) {
         total += s.px[p].n;
         chains += ref_interval_chains(c->color_format, s.px[p].f, s.px[p].n);
         across |= ref_intervals_meet_across(c->color_format, s.px[p].f,
                                             s.px[p].n);
+        forced += ref_intervals_join_forced(c->color_format, s.px[p].f,
+                                            s.px[p].n);
+        if (invalid < 0 && !ref_intervals_valid(c->color_format, s.px[p].f,
+                                                s.px[p].n)) {
+            invalid = p;
+        }
     }
+    th_config("early scene %llu is valid input", c->seed);
+    if (!TH_CHECK(ok && invalid < 0, "pixel %d of the scene is not valid"
+                  " input (or the scene was not made)", invalid)
+        && invalid >= 0) {
+        print_pixel(c->color_format, &s.px[invalid]);
+    }
+    th_config_end();
     make_tiles(c->layout, c->width, th_size(), &t);
     TH_MODE(BLEND);
     icetSetColorFormat(c->color_format);
@@ -454,6 +579,7 @@ static void run_case(const early_case *c)
     set_tiles(&t, c->height);
     for (k = 0; k < NUM_FRAME_STRATEGIES; k++) {
         long long early, late;
+        const int alone = final_blend_alone(k, c->colored_bg);
         use_strategy(k, c->seed);
         th_config("early %s/%s %s %dx%d bg %s, %d tile(s)%s%s, seed %llu",
                   icetGetStrategyName(), icetGetSingleImageStrategyName(),
@@ -467,8 +593,8 @@ static void run_case(const early_case *c)
             th_config_end();
             continue;
         }
-        early = frame(c, &s, &t, 1);
-        late = frame(c, &s, &t, 0);
+        early = frame(c, &s, &t, 1, -1);
+        late = frame(c, &s, &t, 0, -1);
         th_config_end();
         /* The counts in a configuration of their own, so that a wrong
          * count and a wrong colour are told apart. */
@@ -482,18 +608,28 @@ static void run_case(const early_case *c)
                  "ICET_LAYER_FRAGMENTS_BLENDED: the early frame's last stage"
                  " blended %lld fragments: not in [%lld (every meeting pair"
                  " joined), %lld (late)]", early, chains, late);
-        if (th_size() >= 2 && across) {
-            TH_CHECK(early < late, "ICET_LAYER_FRAGMENTS_BLENDED: fragments"
-                     " of different ranks meet, yet the early frame's last"
-                     " stage blended %lld fragments, the late one %lld"
-                     " (%lld if every meeting pair is joined)", early, late,
-                     chains);
+        if (alone) {
+            TH_CHECK(early == chains, "ICET_LAYER_FRAGMENTS_BLENDED: the"
+                     " final blend is a pass of its own over merged lists,"
+                     " in which every meeting pair is joined (%lld left),"
+                     " yet it blended %lld fragments (late %lld)", chains,
+                     early, late);
+        }
+        if (forced > 0) {
+            TH_CHECK(early < late, "ICET_LAYER_FRAGMENTS_BLENDED: in %d"
+                     " pixel(s) some meeting pair must be joined before the"
+                     " last merge (a rank's own, or an odd cycle of ranks),"
+                     " yet the early frame's last stage blended %lld"
+                     " fragments, the late one %lld (%lld if every meeting"
+                     " pair is joined)", forced, early, late, chains);
         }
         th_config_end();
     }
     if (c->across) {
         /* the scene is what it claims: meetings, none within a rank's own
-         * list (which the encoder would join) */
+         * list (which the encoder would join); from 3 ranks some pixel's
+         * meetings close an odd cycle of ranks, so that early < late is
+         * asserted where the last merge blends too */
         int within = 0;
         th_config("early scene %llu meets across ranks only", c->seed);
         for (p = 0; ok && p < c->width*c->height; p++) {
@@ -507,6 +643,8 @@ static void run_case(const early_case *c)
         }
         TH_CHECK(th_size() < 2 || (across && within == 0), "across %d,"
                  " within %d", across, within);
+        TH_CHECK(th_size() < 3 || forced > 0, "no pixel whose meetings close"
+                 " an odd cycle of ranks");
         th_config_end();
     }
     icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
@@ -592,75 +730,6 @@ static void draw_frame_case(IceTEnum cf)
     icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
     free(composited);
     scene_free(&s);
-}
-
-/* ---- a zero-length fragment between two meeting ones of other ranks ----
- *
- * X = (.25,0,0,.5) [.25,.5], the zero-length Z = (0,0,.5,.5) [.5,.5] of
- * rank 0, Y = (0,.25,0,.5) [.5,.75]; X and Y on rank 1 (variant 0) or X on
- * rank 1 and Y on rank 2 (variant 1, from 3 ranks).  Valid input: every
- * list is ordered, nothing overlaps (Z touches both).  In the rule's order
- * the pixel is X, Z, Y, all meeting: X over Z over Y =
- * (.25, .0625, .25, .875), exact in float.  X and Y must not be joined
- * before Z is between them (by rank 1's encoder in variant 0, by a merge of
- * ranks 1 and 2 before rank 0 in variant 1): joined, XY [.25,.75] starts
- * before Z and seems to overlap it, and Z ends up behind XY:
- * (.25, .125, .125, .875).  The random scenes leave this pattern out
- * (ref_interval_spec.zero_between), so it is reported here alone. */
-static void zero_between_case(int variant)
-{
-    static const float want[4] = { 0.25f, 0.0625f, 0.25f, 0.875f };
-    float color[2*4], depth[2*2];
-    int k, layers = 0;
-    if (th_size() < 2 + variant) return;
-    memset(color, 0, sizeof(color));
-    if (th_rank() == 1) {
-        color[0] = 0.25f; color[3] = 0.5f;
-        depth[0] = 0.25f; depth[1] = 0.5f;
-        layers = 1;
-    }
-    if ((variant == 0 && th_rank() == 1) || (variant == 1
-                                              && th_rank() == 2)) {
-        float *c = color + 4*layers;
-        c[1] = 0.25f; c[3] = 0.5f;
-        depth[2*layers] = 0.5f; depth[2*layers + 1] = 0.75f;
-        layers++;
-    }
-    if (th_rank() == 0) {
-        color[2] = 0.5f; color[3] = 0.5f;
-        depth[0] = 0.5f; depth[1] = 0.5f;
-        layers = 1;
-    }
-    TH_MODE(BLEND);
-    TH_COLOR(RGBA_FLOAT);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT_INTERVAL);
-    icetResetTiles();
-    icetAddTile(0, 0, 1, 1, 0);
-    for (k = 0; k < NUM_FRAME_STRATEGIES; k++) {
-        IceTImage img;
-        use_strategy(k, 1);
-        th_config("early: zero-length fragment of rank 0 between meeting ones"
-                  " of %s (valid input), %s/%s",
-                  variant == 0 ? "rank 1" : "ranks 1 and 2",
-                  icetGetStrategyName(), icetGetSingleImageStrategyName());
-        img = icetCompositeLayeredImage(layers ? color : NULL,
-                                        layers ? depth : NULL, layers, NULL,
-                                        NULL, NULL, bg_clear);
-        TH_CHECK_NO_ICET_ERROR();
-        if (th_rank() == 0 && TH_CHECK(!icetImageIsNull(img), "no image")) {
-            double got[4];
-            int ch, bad = 0;
-            got_color(ICET_IMAGE_COLOR_RGBA_FLOAT, img, 0, got);
-            for (ch = 0; ch < 4; ch++) {
-                bad += !(fabs(got[ch] - want[ch]) <= 3*ldexp(1.0, -21));
-            }
-            TH_CHECK(bad == 0, "X over Z over Y is (%g %g %g %g), got"
-                     " (%g %g %g %g)", want[0], want[1], want[2], want[3],
-                     got[0], got[1], got[2], got[3]);
-        }
-        th_config_end();
-    }
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
 }
 
 /* ---- errors ---- */
@@ -760,20 +829,42 @@ static void set_err_frag(err_input *in, int k, float front, float back)
     in->d0[2*k + 1] = back;
 }
 
-/* Rank 0's list is bad; the other ranks' are fine. */
-static void own_list_errors(void)
+/* Pixel 0 of an err_frame image, whose result is unspecified, is still
+ * written (on rank 0; with check_depth its depth too). */
+static void check_err_written(IceTImage img, int check_depth)
+{
+    double got[4];
+    const float *depth = NULL;
+    if (th_rank() != 0 || icetImageIsNull(img)) return;
+    if (check_depth
+        && icetImageGetDepthFormat(img) == ICET_IMAGE_DEPTH_FLOAT) {
+        depth = icetImageGetDepthcf(img);
+    }
+    got_color(ICET_IMAGE_COLOR_RGBA_FLOAT, img, 0, got);
+    TH_CHECK(written(got, depth), "pixel 0 (unspecified result) is not"
+             " written: (%.9g %.9g %.9g %.9g), depth %.9g", got[0], got[1],
+             got[2], got[3], depth ? depth[0] : 0.0);
+}
+
+/* One rank's list is bad (bad_rank's); the other ranks' are fine.  Kinds
+ * from 6 on are zero-length fragments (front == back), invalid input. */
+static void own_list_errors(int bad_rank)
 {
     static const char *names[] = {
         "back before front", "NaN front", "NaN back", "front below 0",
-        "back above 1", "overlap within the list"
+        "back above 1", "overlap within the list",
+        "zero length [.5, .5]", "zero length [-0, +0]", "zero length [1, 1]",
+        "zero length meeting the fragment before it",
+        "zero length meeting the fragment behind it",
+        "zero length where two fragments of the list meet"
     };
     int kind, k;
-    for (kind = 0; kind < 6; kind++) {
+    for (kind = 0; kind < (int)(sizeof(names)/sizeof(names[0])); kind++) {
         for (k = 0; k < NUM_FRAME_STRATEGIES; k++) {
             err_input in;
             IceTImage img;
             memset(&in, 0, sizeof(in));
-            if (th_rank() == 0) {
+            if (th_rank() == bad_rank) {
                 switch (kind) {
                   case 0: in.n0 = 1; set_err_frag(&in, 0, 0.6f, 0.4f); break;
                   case 1: in.n0 = 1; set_err_frag(&in, 0, NAN, 0.5f); break;
@@ -781,24 +872,180 @@ static void own_list_errors(void)
                   case 3: in.n0 = 1; set_err_frag(&in, 0, -0.25f, 0.5f);
                           break;
                   case 4: in.n0 = 1; set_err_frag(&in, 0, 0.5f, 1.5f); break;
-                  default:
+                  case 5:
                     in.n0 = 2;
                     set_err_frag(&in, 0, 0.2f, 0.5f);
                     set_err_frag(&in, 1, 0.4f, 0.6f);
                     break;
+                  case 6: in.n0 = 1; set_err_frag(&in, 0, 0.5f, 0.5f); break;
+                  case 7: in.n0 = 1; set_err_frag(&in, 0, -0.0f, 0.0f);
+                          break;
+                  case 8: in.n0 = 1; set_err_frag(&in, 0, 1.0f, 1.0f); break;
+                  case 9:
+                    in.n0 = 2;
+                    set_err_frag(&in, 0, 0.2f, 0.5f);
+                    set_err_frag(&in, 1, 0.5f, 0.5f);
+                    break;
+                  case 10:
+                    in.n0 = 2;
+                    set_err_frag(&in, 0, 0.5f, 0.5f);
+                    set_err_frag(&in, 1, 0.5f, 0.7f);
+                    break;
+                  default:
+                    in.n0 = 3;
+                    set_err_frag(&in, 0, 0.2f, 0.5f);
+                    set_err_frag(&in, 1, 0.5f, 0.5f);
+                    set_err_frag(&in, 2, 0.5f, 0.7f);
+                    break;
                 }
             }
             use_strategy(k, (unsigned long long)kind);
-            th_config("early error: %s on rank 0, %s/%s", names[kind],
-                      icetGetStrategyName(),
+            th_config("early error: %s on rank %d, %s/%s", names[kind],
+                      bad_rank, icetGetStrategyName(),
                       icetGetSingleImageStrategyName());
             img = err_frame(&in, bg_colored);
-            TH_CHECK_ICET_ERROR(th_rank() == 0 ? ICET_INVALID_VALUE
-                                               : ICET_NO_ERROR);
+            TH_CHECK_ICET_ERROR(th_rank() == bad_rank ? ICET_INVALID_VALUE
+                                                      : ICET_NO_ERROR);
             check_err_image(img, bg_colored, NULL, 0);
+            /* the output depth is the front-most front: checked where
+             * the input's depths are all in [0, 1] */
+            check_err_written(img, kind != 1 && kind != 2 && kind != 3);
             th_config_end();
         }
     }
+}
+
+/* A zero-length fragment Z = (0,0,.5,.5) [.5,.5] of rank z at the depth
+ * where X = (.25,0,0,.5) [.25,.5] and Y = (0,.25,0,.5) [.5,.75] of other
+ * ranks meet (pixel 0 of err_frame).  Variants: 0: Z on rank 0, X and Y on
+ * rank 1; 1: Z on rank 0, X on 1, Y on 2; 2: Z on the last rank, X and Y
+ * on rank 0; 3: Z on rank 1, X on 0, Y on 2.  No merge order could place
+ * Z exactly (X over Z over Y, or XY joined first with Z behind), which is
+ * why zero-length fragments are invalid: rank z raises
+ * ICET_INVALID_VALUE; the others may report the overlap that Z and a
+ * joined XY seem to have (ICET_INVALID_VALUE) or nothing; every pixel is
+ * written, pixel 1 right. */
+static void zero_between_errors(int variant)
+{
+    const int last = th_size() - 1;
+    const int need = (variant == 1 || variant == 3) ? 3 : 2;
+    int z_rank, x_rank, y_rank, k;
+    if (th_size() < need) return;
+    switch (variant) {
+      case 0: z_rank = 0; x_rank = 1; y_rank = 1; break;
+      case 1: z_rank = 0; x_rank = 1; y_rank = 2; break;
+      case 2: z_rank = last; x_rank = 0; y_rank = 0; break;
+      default: z_rank = 1; x_rank = 0; y_rank = 2; break;
+    }
+    for (k = 0; k < NUM_FRAME_STRATEGIES; k++) {
+        err_input in;
+        IceTImage img;
+        IceTEnum error;
+        memset(&in, 0, sizeof(in));
+        if (th_rank() == x_rank) {
+            set_err_frag(&in, in.n0, 0.25f, 0.5f);
+            in.c0[in.n0][0] = 0.25f; in.c0[in.n0][1] = 0.0f;
+            in.c0[in.n0][2] = 0.0f; in.c0[in.n0][3] = 0.5f;
+            in.n0++;
+        }
+        if (th_rank() == y_rank) {
+            set_err_frag(&in, in.n0, 0.5f, 0.75f);
+            in.c0[in.n0][0] = 0.0f; in.c0[in.n0][1] = 0.25f;
+            in.c0[in.n0][2] = 0.0f; in.c0[in.n0][3] = 0.5f;
+            in.n0++;
+        }
+        if (th_rank() == z_rank) {
+            set_err_frag(&in, in.n0, 0.5f, 0.5f);
+            in.c0[in.n0][0] = 0.0f; in.c0[in.n0][1] = 0.0f;
+            in.c0[in.n0][2] = 0.5f; in.c0[in.n0][3] = 0.5f;
+            in.n0++;
+        }
+        use_strategy(k, 1);
+        if (x_rank == y_rank) {
+            th_config("early error: zero-length fragment of rank %d where"
+                      " fragments of rank %d meet, %s/%s", z_rank, x_rank,
+                      icetGetStrategyName(),
+                      icetGetSingleImageStrategyName());
+        } else {
+            th_config("early error: zero-length fragment of rank %d where"
+                      " fragments of ranks %d and %d meet, %s/%s", z_rank,
+                      x_rank, y_rank, icetGetStrategyName(),
+                      icetGetSingleImageStrategyName());
+        }
+        img = err_frame(&in, bg_clear);
+        error = icetGetError();
+        if (th_rank() == z_rank) {
+            TH_CHECK(error == ICET_INVALID_VALUE, "the rank with the"
+                     " zero-length fragment: error 0x%X, want"
+                     " ICET_INVALID_VALUE", (unsigned)error);
+        } else {
+            TH_CHECK(error == ICET_NO_ERROR || error == ICET_INVALID_VALUE,
+                     "error 0x%X, want none or ICET_INVALID_VALUE",
+                     (unsigned)error);
+        }
+        check_err_image(img, bg_clear, NULL, 0);
+        check_err_written(img, 1);
+        th_config_end();
+    }
+}
+
+/* A random scene (valid) in which one rank's fragments are made zero
+ * length (back := front) in about 40% of the pixels where it has any:
+ * that rank raises ICET_INVALID_VALUE, no other rank anything (nothing
+ * overlaps: each such fragment only leaves a gap behind it); the pixels
+ * with one are written, all others within the bound as usual. */
+static void zero_length_scene(const early_case *c)
+{
+    scene s;
+    tiles t;
+    th_rng rng;
+    int bad_rank = -1, marked = 0, r, p, k;
+    int ok = scene_generate(c, &s);
+    for (r = 0; ok && r < th_size() && bad_rank < 0; r++) {
+        const int cand = (int)((c->seed + (unsigned long long)r)
+                               % (unsigned long long)th_size());
+        for (p = 0; p < c->width*c->height && bad_rank < 0; p++) {
+            for (k = 0; k < s.px[p].n; k++) {
+                if (s.px[p].f[k].rank == cand) bad_rank = cand;
+            }
+        }
+    }
+    th_rng_seed(&rng, c->seed*7u + 1u);
+    for (p = 0; ok && p < c->width*c->height; p++) {
+        pixel *q = &s.px[p];
+        int mine[MAX_FRAGS], m = 0;
+        for (k = 0; k < q->n; k++) if (q->f[k].rank == bad_rank) mine[m++] = k;
+        if (m > 0 && th_rng_unit(&rng) < 0.4) {
+            ref_interval *f = &q->f[mine[th_rng_range(&rng, 0, m - 1)]];
+            f->back = f->front;
+            q->zero = 1;
+            marked++;
+        }
+    }
+    ok = ok && marked > 0 && scene_buffers(&s, c->color_format);
+    make_tiles(c->layout, c->width, th_size(), &t);
+    TH_MODE(BLEND);
+    icetSetColorFormat(c->color_format);
+    icetDisable(ICET_COMPOSITE_ONE_BUFFER);
+    icetDisable(ICET_ORDERED_COMPOSITE);
+    icetDisable(ICET_INTERLACE_IMAGES);
+    set_tiles(&t, c->height);
+    for (k = 0; k < NUM_FRAME_STRATEGIES; k++) {
+        use_strategy(k, c->seed);
+        th_config("early error: zero-length fragments of rank %d in %d"
+                  " pixel(s) of a random %s scene (seed %llu, bg %s, %d"
+                  " tile(s)), %s/%s", bad_rank, marked,
+                  c->color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+                      ? "ubyte" : "float", c->seed,
+                  c->colored_bg ? "coloured" : "transparent", t.num,
+                  icetGetStrategyName(), icetGetSingleImageStrategyName());
+        if (TH_CHECK(ok, "scene not made")) {
+            (void)frame(c, &s, &t, 1, bad_rank);
+        }
+        th_config_end();
+    }
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    scene_free(&s);
 }
 
 /* Pixel 0: every rank's fragment [0.1r, 0.1r + 0.15] overlaps rank
@@ -999,6 +1246,14 @@ static void no_leftover_state(void)
 
 static void errors(void)
 {
+    static const early_case zero_scenes[] = {
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 7, 5, LAYOUT_ONE, 0, 0, 0, 201 },
+        { ICET_IMAGE_COLOR_RGBA_UBYTE, 6, 4, LAYOUT_HALVES, 1, 0, 0, 202 },
+        { ICET_IMAGE_COLOR_RGBA_FLOAT, 6, 4, LAYOUT_HALVES_LAST, 0, 1, 0,
+          203 },
+    };
+    int variant;
+    size_t i;
     if (th_size() > 4) return;
     icetDiagnostics(ICET_DIAG_OFF);
     TH_MODE(BLEND);
@@ -1007,11 +1262,16 @@ static void errors(void)
     icetDisable(ICET_COMPOSITE_ONE_BUFFER);
     icetResetTiles();
     icetAddTile(0, 0, 2, 1, 0);
-    own_list_errors();
+    own_list_errors(0);
+    if (th_size() > 1) own_list_errors(th_size() - 1);
+    for (variant = 0; variant < 4; variant++) zero_between_errors(variant);
     overlap_across_ranks(1);
     overlap_across_ranks(0);
     operation_errors();
     no_leftover_state();
+    for (i = 0; i < sizeof(zero_scenes)/sizeof(zero_scenes[0]); i++) {
+        zero_length_scene(&zero_scenes[i]);
+    }
     icetDiagnostics(ICET_DIAG_FULL);
 }
 
@@ -1164,13 +1424,12 @@ int t_early_blend(void)
         TH_CHECK(0, "%d ranks", th_size());
         th_config_end();
     } else {
+        reference_helpers();
         for (i = 0; i < sizeof(cases)/sizeof(cases[0]); i++) {
             run_case(&cases[i]);
         }
         draw_frame_case(ICET_IMAGE_COLOR_RGBA_FLOAT);
         draw_frame_case(ICET_IMAGE_COLOR_RGBA_UBYTE);
-        zero_between_case(0);
-        zero_between_case(1);
         errors();
         overflow_rule();
     }

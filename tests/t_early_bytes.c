@@ -6,10 +6,13 @@
  * bytes, float front, float back, nothing aligned; two fragments of a pixel
  * that meet (back == next front) are ONE fragment, blended (A + (1 - A.a)*B,
  * UBYTE widened by /255 and rounded once), with the first's front and the
- * second's back; a gap keeps two; a zero-length fragment meets what starts
- * where it is.  Through icetCompressImage of a layered pointer image (the
- * encoder: one rank's own list) and icetCompressedCompressedCompositeAlloc
- * (a merge: lists of two ranks), either argument order the same bytes. */
+ * second's back; a gap keeps two.  Through icetCompressImage of a layered
+ * pointer image (the encoder: one rank's own list) and
+ * icetCompressedCompressedCompositeAlloc (a merge: lists of two ranks),
+ * either argument order the same bytes.  Zero-length fragments (front ==
+ * back) are invalid input (doc/layered.md, "Early blending", item 6): the
+ * encoder raises ICET_INVALID_VALUE, and the bytes are not specified, so
+ * those cases check the error, the header and that nothing crashes. */
 
 #include "harness.h"
 #include "sparse_util.h"
@@ -119,9 +122,9 @@ static void check_bytes(IceTSparseImage image, const su_bytes *expected,
  *      A (128*255 + 127*200)/65025*255 = 227.61 -> 228; [.25, .75]
  *  p1: empty
  *  p2: (10,20,30,40) [.1,.2], gap, (50,60,70,80) [.3,.4]: two
- *  p3: (0,0,64,64) [.5,.5] (zero length) meets (0,128,0,255) [.5,1]:
+ *  p3: (0,0,64,64) [.25,.5] meets (0,128,0,255) [.5,1] (opaque behind):
  *      keep = 191/255; R 0; G 191*128/255 = 95.87 -> 96; B 64;
- *      A 64/255 + 191/255 = 1 -> 255; [.5, 1]
+ *      A 64/255 + 191/255 = 1 -> 255; [.25, 1]
  * Runs (0, 1, 1) [1 frag] (1, 2, 3) [2 frags] [1 frag]:
  * 28 + (12 + 1 + 12) + (12 + 1 + 2*12 + 1 + 12) = 103 bytes. */
 static void encode_ubyte(void)
@@ -129,8 +132,8 @@ static void encode_ubyte(void)
     ibuf b;
     su_bytes e;
     IceTSparseImage s;
-    th_config("early bytes: encoder, UBYTE, meet / gap / zero length, input"
-              " bytes of 128 and more");
+    th_config("early bytes: encoder, UBYTE, meet / gap / opaque behind,"
+              " input bytes of 128 and more");
     su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_UBYTE,
              ICET_IMAGE_DEPTH_FLOAT_INTERVAL);
     ibuf_init(&b, ICET_IMAGE_COLOR_RGBA_UBYTE, 4, 2);
@@ -138,7 +141,7 @@ static void encode_ubyte(void)
     put_ub(&b, 0, 1, 0, 100, 0, 200, 0.5f, 0.75f);
     put_ub(&b, 2, 0, 10, 20, 30, 40, 0.1f, 0.2f);
     put_ub(&b, 2, 1, 50, 60, 70, 80, 0.3f, 0.4f);
-    put_ub(&b, 3, 0, 0, 0, 64, 64, 0.5f, 0.5f);
+    put_ub(&b, 3, 0, 0, 0, 64, 64, 0.25f, 0.5f);
     put_ub(&b, 3, 1, 0, 128, 0, 255, 0.5f, 1.0f);
     s = compress(&b, ICET_STRATEGY_BUFFER_1, ICET_STRATEGY_BUFFER_0);
     TH_CHECK_NO_ICET_ERROR();
@@ -149,7 +152,7 @@ static void encode_ubyte(void)
     su_u32(&e, 1); su_u32(&e, 2); su_u32(&e, 3);
     su_u8(&e, 2); frag_ub(&e, 10, 20, 30, 40, 0.1f, 0.2f);
     frag_ub(&e, 50, 60, 70, 80, 0.3f, 0.4f);
-    su_u8(&e, 1); frag_ub(&e, 0, 96, 64, 255, 0.5f, 1.0f);
+    su_u8(&e, 1); frag_ub(&e, 0, 96, 64, 255, 0.25f, 1.0f);
     su_finish(&e);
     TH_CHECK_INT(e.n, 103);
     CHECK_BYTES(s, &e);
@@ -196,15 +199,15 @@ static void encode_ubyte_small(void)
  *  p0: (.25,0,0,.5) [.25,.5] meets (0,.5,0,.5) [.5,.75]:
  *      (.25, .5*.5, 0, .5 + .5*.5) = (.25,.25,0,.75) [.25,.75]
  *  p1: (.125,0,0,.25) [0,.125], gap, (0,0,.5,.5) [.25,1]: two
- *  p2: (0,0,.25,.25) [-0,.5] meets (.5,0,0,1) [.5,.5] (zero length):
- *      (.75*.5, 0, .25, .25 + .75) = (.375,0,.25,1) [-0,.5]
+ *  p2: (0,0,.25,.25) [-0,.5] meets (.5,0,0,1) [.5,.75] (opaque):
+ *      (.75*.5, 0, .25, .25 + .75) = (.375,0,.25,1) [-0,.75]
  * One run (0, 3, 4): 28 + 12 + 3 + 4*24 = 139 bytes. */
 static void encode_float(void)
 {
     ibuf b;
     su_bytes e;
     IceTSparseImage s;
-    th_config("early bytes: encoder, FLOAT, meet / gap / zero length");
+    th_config("early bytes: encoder, FLOAT, meet / gap / -0 front");
     su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_FLOAT,
              ICET_IMAGE_DEPTH_FLOAT_INTERVAL);
     ibuf_init(&b, ICET_IMAGE_COLOR_RGBA_FLOAT, 3, 2);
@@ -213,7 +216,7 @@ static void encode_float(void)
     put_f(&b, 1, 0, 0.125f, 0.0f, 0.0f, 0.25f, 0.0f, 0.125f);
     put_f(&b, 1, 1, 0.0f, 0.0f, 0.5f, 0.5f, 0.25f, 1.0f);
     put_f(&b, 2, 0, 0.0f, 0.0f, 0.25f, 0.25f, -0.0f, 0.5f);
-    put_f(&b, 2, 1, 0.5f, 0.0f, 0.0f, 1.0f, 0.5f, 0.5f);
+    put_f(&b, 2, 1, 0.5f, 0.0f, 0.0f, 1.0f, 0.5f, 0.75f);
     s = compress(&b, ICET_STRATEGY_BUFFER_1, ICET_STRATEGY_BUFFER_0);
     TH_CHECK_NO_ICET_ERROR();
     su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_FLOAT, INTERVAL, 3, 1,
@@ -222,7 +225,7 @@ static void encode_float(void)
     su_u8(&e, 1); frag_f(&e, 0.25f, 0.25f, 0.0f, 0.75f, 0.25f, 0.75f);
     su_u8(&e, 2); frag_f(&e, 0.125f, 0.0f, 0.0f, 0.25f, 0.0f, 0.125f);
     frag_f(&e, 0.0f, 0.0f, 0.5f, 0.5f, 0.25f, 1.0f);
-    su_u8(&e, 1); frag_f(&e, 0.375f, 0.0f, 0.25f, 1.0f, -0.0f, 0.5f);
+    su_u8(&e, 1); frag_f(&e, 0.375f, 0.0f, 0.25f, 1.0f, -0.0f, 0.75f);
     su_finish(&e);
     TH_CHECK_INT(e.n, 139);
     CHECK_BYTES(s, &e);
@@ -234,9 +237,9 @@ static void encode_float(void)
  *  p0: a (.25,0,0,.5) [.25,.5], b (0,.5,0,.5) [.5,.75]: one fragment
  *      (.25,.25,0,.75) [.25,.75] (b is the back one whichever argument);
  *  p1: a (.125,0,0,.25) [0,.125], b (0,0,.5,.5) [.25,1]: two, a first;
- *  p2: a (0,0,.5,.5) [.5,.5], b (.5,0,0,1) [.25,.5]: b ends where the
- *      zero-length a is, so b first and a blended behind it: b is opaque,
- *      so (.5,0,0,1) [.25,.5].
+ *  p2: a (0,0,.5,.5) [.5,.625], b (.5,0,0,1) [.25,.5]: b ends where a
+ *      starts, so b first and a blended behind it: b is opaque, so
+ *      (.5,0,0,1) [.25,.625].
  * One run (0, 3, 4): 28 + 12 + 3 + 4*24 = 139 bytes.  UBYTE: p0 only,
  * a (128,0,0,128) [.25,.5] b (0,100,0,200) [.5,.75] -> (128,50,0,228)
  * [.25,.75] (as the encoder's p0): 28 + 12 + 1 + 12 = 53 bytes. */
@@ -254,7 +257,7 @@ static void merge(void)
     put_f(&b, 0, 0, 0.0f, 0.5f, 0.0f, 0.5f, 0.5f, 0.75f);
     put_f(&a, 1, 0, 0.125f, 0.0f, 0.0f, 0.25f, 0.0f, 0.125f);
     put_f(&b, 1, 0, 0.0f, 0.0f, 0.5f, 0.5f, 0.25f, 1.0f);
-    put_f(&a, 2, 0, 0.0f, 0.0f, 0.5f, 0.5f, 0.5f, 0.5f);
+    put_f(&a, 2, 0, 0.0f, 0.0f, 0.5f, 0.5f, 0.5f, 0.625f);
     put_f(&b, 2, 0, 0.5f, 0.0f, 0.0f, 1.0f, 0.25f, 0.5f);
     sa = compress(&a, ICET_STRATEGY_BUFFER_1, ICET_STRATEGY_BUFFER_0);
     sb = compress(&b, ICET_STRATEGY_BUFFER_2, ICET_STRATEGY_BUFFER_6);
@@ -269,7 +272,7 @@ static void merge(void)
     su_u8(&e, 1); frag_f(&e, 0.25f, 0.25f, 0.0f, 0.75f, 0.25f, 0.75f);
     su_u8(&e, 2); frag_f(&e, 0.125f, 0.0f, 0.0f, 0.25f, 0.0f, 0.125f);
     frag_f(&e, 0.0f, 0.0f, 0.5f, 0.5f, 0.25f, 1.0f);
-    su_u8(&e, 1); frag_f(&e, 0.5f, 0.0f, 0.0f, 1.0f, 0.25f, 0.5f);
+    su_u8(&e, 1); frag_f(&e, 0.5f, 0.0f, 0.0f, 1.0f, 0.25f, 0.625f);
     su_finish(&e);
     TH_CHECK_INT(e.n, 139);
     /* field 5 (capacity) of a merge's result is its own; compare it too:
@@ -306,11 +309,115 @@ static void merge(void)
     th_config_end();
 }
 
+/* Zero-length fragments, invalid input: in a 2x1 image of 2 layers,
+ * pixel 0 holds the case, pixel 1 a valid fragment.  The encoder raises
+ * ICET_INVALID_VALUE and still gives a layered interval image of the
+ * frame's size; merging it with a valid image (either order) does not
+ * crash and raises nothing or ICET_INVALID_VALUE.  No bytes checked. */
+static void zero_length(void)
+{
+    static const char *names[] = {
+        "alone [.5, .5]", "[-0, +0]", "[1, 1]",
+        "meeting the fragment before it", "meeting the fragment behind it"
+    };
+    int f, kind;
+    for (f = 0; f < 2; f++) {
+        const IceTEnum cf = f ? ICET_IMAGE_COLOR_RGBA_UBYTE
+                              : ICET_IMAGE_COLOR_RGBA_FLOAT;
+        for (kind = 0; kind < (int)(sizeof(names)/sizeof(names[0]));
+             kind++) {
+            float front[2], back[2];
+            int n = 1, l;
+            ibuf b, v;
+            IceTSparseImage s, sv, ab, ba;
+            IceTEnum error;
+            switch (kind) {
+              case 0: front[0] = 0.5f; back[0] = 0.5f; break;
+              case 1: front[0] = -0.0f; back[0] = 0.0f; break;
+              case 2: front[0] = 1.0f; back[0] = 1.0f; break;
+              case 3:
+                n = 2;
+                front[0] = 0.25f; back[0] = 0.5f;
+                front[1] = 0.5f; back[1] = 0.5f;
+                break;
+              default:
+                n = 2;
+                front[0] = 0.5f; back[0] = 0.5f;
+                front[1] = 0.5f; back[1] = 0.75f;
+                break;
+            }
+            th_config("early bytes: encoder, %s, zero-length fragment %s:"
+                      " ICET_INVALID_VALUE", f ? "UBYTE" : "FLOAT",
+                      names[kind]);
+            su_begin(ICET_COMPOSITE_MODE_BLEND, cf,
+                     ICET_IMAGE_DEPTH_FLOAT_INTERVAL);
+            icetDiagnostics(ICET_DIAG_OFF);
+            ibuf_init(&b, cf, 2, 2);
+            ibuf_init(&v, cf, 2, 2);
+            for (l = 0; l < n; l++) {
+                if (f) put_ub(&b, 0, l, 10*l, 20, 30, 40 + 100*l, front[l],
+                              back[l]);
+                else put_f(&b, 0, l, 0.125f*(float)l, 0.125f, 0.0f,
+                           0.25f + 0.5f*(float)l, front[l], back[l]);
+            }
+            if (f) {
+                put_ub(&b, 1, 0, 10, 20, 30, 40, 0.1f, 0.2f);
+                put_ub(&v, 0, 0, 5, 5, 5, 50, 0.0f, 0.25f);
+                put_ub(&v, 1, 0, 5, 5, 5, 50, 0.2f, 0.3f);
+            } else {
+                put_f(&b, 1, 0, 0.125f, 0.0f, 0.0f, 0.25f, 0.1f, 0.2f);
+                put_f(&v, 0, 0, 0.0f, 0.0f, 0.125f, 0.5f, 0.0f, 0.25f);
+                put_f(&v, 1, 0, 0.0f, 0.0f, 0.125f, 0.5f, 0.2f, 0.3f);
+            }
+            s = compress(&b, ICET_STRATEGY_BUFFER_1, ICET_STRATEGY_BUFFER_0);
+            TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
+            if (TH_CHECK(!icetSparseImageIsNull(s), "no sparse image")) {
+                size_t bytes = 0;
+                const unsigned char *raw = su_sparse_bytes(s, &bytes);
+                IceTInt h[7];
+                if (TH_CHECK(raw != NULL && bytes >= sizeof(h), "%zu bytes",
+                             bytes)) {
+                    memcpy(h, raw, sizeof(h));
+                    TH_CHECK(h[0] == LAYERED_MAGIC && h[2] == INTERVAL
+                             && h[3] == 2 && h[4] == 1 && h[6] >= 28
+                             && (size_t)h[6] == bytes, "header: magic"
+                             " 0x%X, depth 0x%X, %dx%d, %d bytes (of %zu):"
+                             " not a 2x1 layered interval image",
+                             (unsigned)h[0], (unsigned)h[2], (int)h[3],
+                             (int)h[4], (int)h[6], bytes);
+                }
+            }
+            sv = compress(&v, ICET_STRATEGY_BUFFER_2, ICET_STRATEGY_BUFFER_6);
+            TH_CHECK_NO_ICET_ERROR();
+            if (!icetSparseImageIsNull(s)) {
+                ab = icetCompressedCompressedCompositeAlloc(
+                    s, sv, ICET_STRATEGY_BUFFER_3);
+                error = icetGetError();
+                TH_CHECK(error == ICET_NO_ERROR
+                         || error == ICET_INVALID_VALUE, "merge (invalid"
+                         " in front): error 0x%X", (unsigned)error);
+                ba = icetCompressedCompressedCompositeAlloc(
+                    sv, s, ICET_STRATEGY_BUFFER_4);
+                error = icetGetError();
+                TH_CHECK(error == ICET_NO_ERROR
+                         || error == ICET_INVALID_VALUE, "merge (invalid"
+                         " behind): error 0x%X", (unsigned)error);
+                TH_CHECK(!icetSparseImageIsNull(ab)
+                         && !icetSparseImageIsNull(ba), "a merge gave no"
+                         " image");
+            }
+            su_end();
+            th_config_end();
+        }
+    }
+}
+
 int t_early_bytes(void)
 {
     encode_ubyte_small();
     encode_ubyte();
     encode_float();
     merge();
+    zero_length();
     return th_failures() == 0 ? 0 : 1;
 }
