@@ -57,7 +57,7 @@ function ranks_label(r) { return r (r > v_cores ? "*" : "") }
     key = s SUBSEP r SUBSEP b SUBSEP m SUBSEP f SUBSEP L SUBSEP v("zoom") SUBSEP v("band")
     seen[key] = 1
     T[key] = v("total_ms"); SD[key] = v("sd_ms"); MB[key] = v("bytes_sum") / 1e6
-    MED[key] = v("median_ms"); LF[key] = v("last_frags"); FS_[key] = v("frags_sent")
+    MED[key] = v("median_ms"); MIN[key] = v("min_ms"); LF[key] = v("last_frags"); FS_[key] = v("frags_sent")
     XE[key] = v("exact_max_err"); BR[key] = v("bound_ratio"); OB[key] = v("over_bound")
     MBX[key] = v("bytes_max") / 1e6
     PH[key] = sprintf("%.1f | %.1f | %.1f | %.1f | %.1f", v("compress_ms"),
@@ -208,18 +208,18 @@ END {
         }
     }
     if (mode == "md_early_fig3") {
-        print "| strategy | ranks | blocks | classic | late | early | early / late (mean) | early / late (median) |"
-        print "|---|---|---|---|---|---|---|---|"
+        print "| strategy | ranks | blocks | classic | late | early | early / late (mean) | early / late (median) | early / late (min) |"
+        print "|---|---|---|---|---|---|---|---|---|"
         for (q = 1; q <= ns; q++) for (i = 1; i <= nr; i++) for (j = 1; j <= nb; j++) {
             kl = find(S[q], R[i], B[j], "layered", "float", "blocks")
             ke = find(S[q], R[i], B[j], "early", "float", "blocks")
             kc = find(S[q], R[i], B[j], "classic", "float", "")
             if (kl == "" && ke == "") continue
-            printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", S[q], ranks_label(R[i]), B[j],
+            printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", S[q], ranks_label(R[i]), B[j],
                 (kc == "" ? "-" : pm(T[kc], SD[kc])),
                 (kl == "" ? "-" : pm(T[kl], SD[kl]) (ER[kl] > 0 ? " (err)" : "")),
                 (ke == "" ? "-" : pm(T[ke], SD[ke]) (ER[ke] > 0 ? " (err)" : "")),
-                fmt2(ratio(T[ke], T[kl])), fmt2(ratio(MED[ke], MED[kl]))
+                fmt2(ratio(T[ke], T[kl])), fmt2(ratio(MED[ke], MED[kl])), fmt2(ratio(MIN[ke], MIN[kl]))
         }
     }
     if (mode == "md_early_bytes") {
