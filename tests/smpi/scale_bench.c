@@ -5,14 +5,17 @@
  *
  *   scale_bench [-s WxH] [-vol N] [-b BLOCKS_PER_RANK] [-modes classic,layered,early]
  *       [-si radixk,bswap,tree] [-frames N] [-warmup N] [-check N|all]
- *       [-csv FILE] [-rounds FILE] [-label NAME] [-rpn RANKS_PER_NODE] [-q]
+ *       [-csv FILE] [-rounds FILE] [-label NAME] [-rpn RANKS_PER_NODE]
+ *       [-deal random|diagonal|roundrobin|slabs] [-q]
  *
  * Workload (workload.h): the volume's blocks (P*B on the most cubic grid,
  * dealt by the scene library's RANDOM assignment, so a rank's B blocks are
- * scattered and its domain non-convex), each rank's layered image of its
- * blocks and its pre-blended classic image, held in lazily committed
- * mappings and handed to IceT with the blocks' bounding rectangle as the
- * valid-pixels viewport.  Defaults: 1920x1080, vol 256, B 4, orbit camera
+ * scattered and its domain non-convex; -deal picks another, e.g.
+ * roundrobin, where consecutive ranks own neighbouring blocks, so the
+ * partners of a round hold pieces that touch: early blending's good case),
+ * each rank's layered image of its blocks and its pre-blended classic
+ * image, held in lazily committed mappings and handed to IceT with the
+ * blocks' bounding rectangle as the valid-pixels viewport.  Defaults: 1920x1080, vol 256, B 4, orbit camera
  * at azimuth 30, elevation 20, 1.8 radii, zoom 2 (the volume covers about
  * a third of the frame, as layered_timing's default view).
  *
@@ -168,6 +171,7 @@ static int parse(int argc, char **argv, options *o)
     o->wl.distance = 1.8;
     o->wl.zoom = 2.0;
     o->wl.seed = 1;
+    o->wl.deal = SCENE_ASSIGN_RANDOM;
     o->modes[0] = 0; o->modes[1] = 1; o->modes[2] = 2; o->num_modes = 3;
     o->si[0] = 0; o->si[1] = 1; o->si[2] = 2; o->num_si = 3;
     o->frames = 3;
@@ -195,6 +199,11 @@ static int parse(int argc, char **argv, options *o)
         else if (!strcmp(a, "-label")) o->label = v;
         else if (!strcmp(a, "-rpn")) o->rpn = atoi(v);
         else if (!strcmp(a, "-zoom")) o->wl.zoom = atof(v);
+        else if (!strcmp(a, "-deal")) {
+            scene_assign d;
+            bad = scene_assign_parse(v, &d) != 0;
+            if (!bad) o->wl.deal = (int)d;
+        }
         else return -1;
         if (bad) return -1;
         i++;
@@ -411,7 +420,7 @@ int main(int argc, char **argv)
         if (rank == 0)
             fprintf(stderr, "usage: scale_bench [-s WxH] [-vol N] [-b B] [-modes classic,layered,early]"
                             " [-si radixk,bswap,tree] [-frames N] [-warmup N] [-check N|all]"
-                            " [-csv FILE] [-rounds FILE] [-label NAME] [-rpn N] [-zoom Z] [-q]\n");
+                            " [-csv FILE] [-rounds FILE] [-label NAME] [-rpn N] [-zoom Z] [-deal D] [-q]\n");
         MPI_Finalize();
         return 2;
     }
@@ -468,9 +477,10 @@ int main(int argc, char **argv)
     if (rank == 0) {
         if (!o.quiet) {
             printf("# scale_bench [%s]: %d ranks, %dx%d RGBA float, volume %d^3 in %dx%dx%d blocks"
-                   " (%d a rank, random dealing, %d face contacts)\n",
+                   " (%d a rank, %s dealing, %d face contacts)\n",
                    o.label, size, o.wl.width, o.wl.height, o.wl.vol, scene.grid[0],
                    scene.grid[1], scene.grid[2], o.wl.blocks_per_rank,
+                   scene_assign_name((scene_assign)o.wl.deal),
                    scene_decomp_face_contacts(&scene.decomp, -1));
             printf("# fragments %lld (largest rank %lld), active pixels largest rank %lld,"
                    " valid viewport largest %.0f px, layers largest %lld\n",

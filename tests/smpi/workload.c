@@ -71,7 +71,7 @@ int wl_scene_create(const wl_params *p, int ranks, const int *owner, wl_scene *s
     vol[0] = vol[1] = vol[2] = p->vol;
     if (choose_grid((long)ranks * p->blocks_per_rank, p->vol - 1, s->grid)) return -1;
     if (scene_decomp_create(vol, s->grid, ranks,
-                            owner ? SCENE_ASSIGN_ROUND_ROBIN : SCENE_ASSIGN_RANDOM,
+                            owner ? SCENE_ASSIGN_ROUND_ROBIN : (scene_assign)p->deal,
                             p->seed, &s->decomp))
         return -1;
     if (owner)

@@ -41,6 +41,7 @@ typedef struct wl_params {
     int blocks_per_rank;        /* B */
     double azimuth, elevation, distance, zoom;
     uint64_t seed;
+    int deal;                   /* scene_assign: RANDOM (default) or another */
 } wl_params;
 
 typedef struct wl_scene {
