@@ -346,6 +346,40 @@ static inline IceTSizeType icetLayeredCheckOne(const IceTByte *dp,
 #define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
 #include "compress_body.h"
 
+/* One layer of intervals: as above, two depths checked and copied. */
+static inline IceTSizeType icetIntervalCheckOne(const IceTByte *dp,
+                                                unsigned *findings)
+{
+    const IceTFloat front = icetLoadF32(dp);
+    const IceTFloat back = icetLoadF32(dp + 4);
+    if (!(front >= 0.0f && front < back && back <= 1.0f)) {
+        *findings |= ICET_FOUND_BAD_DEPTH;
+    }
+    return 1;
+}
+
+#define ICETC_FUNCTION        icetCompressInterval1UByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     8
+#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
+    ((n) = icetIntervalCheckOne((dp), walk->findings))
+#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressInterval1Float
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     8
+#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) \
+    ((n) = icetIntervalCheckOne((dp), walk->findings))
+#define ICETC_WRITE_FRAGMENT_COUNT ICET_LAYERED_WRITE_COUNT_
+#include "compress_body.h"
+
 #define ICETC_FUNCTION        icetCompressLayeredFrontUByte
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
@@ -514,7 +548,11 @@ static void icetCompressWalkLayered(const IceTImage image,
     walk->findings = &findings;
     if (mode == ICET_COMPOSITE_MODE_BLEND) {
         IceTByte *runs = icetSparseImageRuns(out);
-        if (interval) {
+        if (interval && layers == 1) {
+            end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+                ? icetCompressInterval1UByte(walk, runs)
+                : icetCompressInterval1Float(walk, runs);
+        } else if (interval) {
             end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
                 ? icetCompressIntervalUByte(walk, runs)
                 : icetCompressIntervalFloat(walk, runs);
