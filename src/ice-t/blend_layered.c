@@ -234,11 +234,21 @@ IceTSizeType icetDecodeLayered(IceTEnum color_format,
 
 /* The count of fragments blended: only the run headers are read, a run's
  * records take its active count bytes and its total of fragments. */
+void icetLayeredAddBlended(IceTInt64 n)
+{
+    IceTInt64 total = n;
+    if (icetStateGetType(ICET_LAYER_FRAGMENTS_BLENDED) == ICET_INT
+        && icetStateGetNumEntries(ICET_LAYER_FRAGMENTS_BLENDED) >= 1) {
+        total += *icetUnsafeStateGetInteger(ICET_LAYER_FRAGMENTS_BLENDED);
+    }
+    if (total > 0x7FFFFFFF) total = 0x7FFFFFFF;
+    icetStateSetInteger(ICET_LAYER_FRAGMENTS_BLENDED, (IceTInt)total);
+}
+
 void icetLayeredCountBlended(const IceTByte *runs, const IceTByte *end,
                              IceTSizeType frag)
 {
     IceTInt64 total = 0;
-    IceTInt count = 0;
     while (end - runs >= ICET_LAYERED_RUN_HEADER_BYTES) {
         const IceTInt64 active = icetLoadU32(runs + 4);
         const IceTInt64 frags = icetLoadU32(runs + 8);
@@ -249,12 +259,7 @@ void icetLayeredCountBlended(const IceTByte *runs, const IceTByte *end,
         if (active > 0) total += frags;
         runs += section;
     }
-    if (icetStateGetType(ICET_LAYER_FRAGMENTS_BLENDED) == ICET_INT
-        && icetStateGetNumEntries(ICET_LAYER_FRAGMENTS_BLENDED) >= 1) {
-        total += *icetUnsafeStateGetInteger(ICET_LAYER_FRAGMENTS_BLENDED);
-    }
-    count = total > 0x7FFFFFFF ? 0x7FFFFFFF : (IceTInt)total;
-    icetStateSetInteger(ICET_LAYER_FRAGMENTS_BLENDED, count);
+    icetLayeredAddBlended(total);
 }
 
 /* ---- Blending into a classic sparse image --------------------------------
@@ -340,11 +345,13 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
                                            const int is_float,
                                            const IceTSizeType depth_bytes,
                                            const int with_depth,
-                                           const int fill)
+                                           const int fill,
+                                           IceTInt64 *blended)
 {
     const IceTSizeType color_bytes = is_float ? 16 : 4;
     const IceTSizeType frag = color_bytes + depth_bytes;
     IceTSizeType done = 0;
+    IceTInt64 count = 0;
     if (fill) {
         icetStoreU32(out, 0);
         icetStoreU32(out + 4, (IceTUInt)num_pixels);
@@ -357,6 +364,7 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
         inactive = icetLoadU32(pos);
         active = icetLoadU32(pos + 4);
         frags_left = (IceTSizeType)icetLoadU32(pos + 8);
+        if (active > 0) count += (IceTUInt)frags_left;
         if (!icetRunFits(inactive, active, num_pixels - done,
                          active == 0 ? 0
                          : (IceTInt64)active*ICET_LAYER_COUNT_BYTES
@@ -392,20 +400,21 @@ ICET_ALWAYS_INLINE IceTByte *icetBlendRuns(const IceTByte *pos,
         }
         done += (IceTSizeType)(inactive + active);
     }
+    *blended = count;
     return out;
 }
 
 /* One instantiation per format and output kind: chosen once per image. */
 #define ICET_BLEND_RUNS_CASES_(db)                                           \
     switch ((is_float ? 4 : 0) | (with_depth ? 2 : 0) | (fill ? 1 : 0)) {   \
-      case 0: return icetBlendRuns(runs, end, n, out, bg, 0, db, 0, 0);     \
-      case 1: return icetBlendRuns(runs, end, n, out, bg, 0, db, 0, 1);     \
-      case 2: return icetBlendRuns(runs, end, n, out, bg, 0, db, 1, 0);     \
-      case 3: return icetBlendRuns(runs, end, n, out, bg, 0, db, 1, 1);     \
-      case 4: return icetBlendRuns(runs, end, n, out, bg, 1, db, 0, 0);     \
-      case 5: return icetBlendRuns(runs, end, n, out, bg, 1, db, 0, 1);     \
-      case 6: return icetBlendRuns(runs, end, n, out, bg, 1, db, 1, 0);     \
-      default: return icetBlendRuns(runs, end, n, out, bg, 1, db, 1, 1);    \
+      case 0: return icetBlendRuns(runs, end, n, out, bg, 0, db, 0, 0, c);  \
+      case 1: return icetBlendRuns(runs, end, n, out, bg, 0, db, 0, 1, c);  \
+      case 2: return icetBlendRuns(runs, end, n, out, bg, 0, db, 1, 0, c);  \
+      case 3: return icetBlendRuns(runs, end, n, out, bg, 0, db, 1, 1, c);  \
+      case 4: return icetBlendRuns(runs, end, n, out, bg, 1, db, 0, 0, c);  \
+      case 5: return icetBlendRuns(runs, end, n, out, bg, 1, db, 0, 1, c);  \
+      case 6: return icetBlendRuns(runs, end, n, out, bg, 1, db, 1, 0, c);  \
+      default: return icetBlendRuns(runs, end, n, out, bg, 1, db, 1, 1, c); \
     }
 static IceTByte *icetBlendRunsAny(const IceTByte *runs,
                                   const IceTByte *end,
@@ -413,7 +422,7 @@ static IceTByte *icetBlendRunsAny(const IceTByte *runs,
                                   IceTByte *out,
                                   const IceTLayeredBackground *bg,
                                   int is_float, int interval, int with_depth,
-                                  int fill)
+                                  int fill, IceTInt64 *c)
 {
     if (interval) {
         ICET_BLEND_RUNS_CASES_(8)
@@ -484,6 +493,7 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
     IceTLayeredBackground bg;
     IceTSparseImage out;
     IceTByte *end;
+    IceTInt64 blended = 0;
 
     if (!icetSparseLayeredImageUsable(layered, who)) {
         return icetSparseImageNull();
@@ -508,12 +518,6 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
     if (icetSparseImageHeader(out) == NULL) return out;
 
     icetLayeredReadBackground(color_format, &bg);
-    icetLayeredCountBlended(icetSparseImageRunsConst(layered),
-                     (const IceTByte *)header
-                         + header[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX],
-                     icetLayeredFragmentBytes(
-                         color_format,
-                         (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX]));
     icetTimingBlendBegin();
     end = icetBlendRunsAny(icetSparseImageRunsConst(layered),
                            (const IceTByte *)header
@@ -524,8 +528,9 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
                                == (IceTInt)ICET_IMAGE_DEPTH_FLOAT_INTERVAL,
                            icetSparseImageGetDepthFormat(out)
                                == ICET_IMAGE_DEPTH_FLOAT,
-                           icetBlendFills(color_format, &bg));
+                           icetBlendFills(color_format, &bg), &blended);
     icetTimingBlendEnd();
+    icetLayeredAddBlended(blended);
     if (end == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse layered"
                        " image.", who);
@@ -787,8 +792,6 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     is_float = icetColorFormatBytes(color_format) == 16;
     with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
     runs = icetSparseImageRuns(out);
-    icetLayeredCountBlended(front->pos, front->end, front->unit);
-    icetLayeredCountBlended(back->pos, back->end, back->unit);
     icetTimingLayerMergeBegin();
     n = width*height;
     switch ((depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL ? 4 : 0)
@@ -805,6 +808,8 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
                break;
     }
     icetTimingLayerMergeEnd();
+    /* The cursors counted the fragments of every run they loaded. */
+    icetLayeredAddBlended(front->frags_loaded + back->frags_loaded);
     if (end == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",
                        who);

@@ -318,9 +318,12 @@ void icetLayeredCanonicalize(IceTByte *runs, const IceTByte *end,
 IceTBoolean icetLayeredOverlapped(void);
 void icetLayeredNoteOverlap(void);
 
-/* Adds the fragments of the runs [runs, end), records of frag-byte
- * fragments, to the frame's ICET_LAYER_FRAGMENTS_BLENDED (blend_layered.c;
- * every final blend calls it). */
+/* Adds n fragments to the frame's ICET_LAYER_FRAGMENTS_BLENDED
+ * (blend_layered.c; every final blend calls it with what it blended). */
+void icetLayeredAddBlended(IceTInt64 n);
+/* The same for the fragments of the runs [runs, end), records of
+ * frag-byte fragments, counted from their run headers (for a blend that
+ * does not read them itself). */
 void icetLayeredCountBlended(const IceTByte *runs, const IceTByte *end,
                              IceTSizeType frag);
 

@@ -47,6 +47,7 @@ typedef struct {
     IceTSizeType unit;
     const IceTFloat *blend_bg;  /* a merge that blends: the background it
                                    puts under (on its front cursor) */
+    IceTInt64 frags_loaded;     /* layered: fragments of the runs loaded */
 } IceTSparseCursor;
 
 /* inactive and active are apart for the same reason as the cursor's. */

@@ -96,6 +96,7 @@ ICETS_STATIC_ void ICETS_NAME(CursorInit)(IceTSparseCursor *c,
     c->pixels_left = num_pixels;
     c->unit = unit;
     c->blend_bg = NULL;
+    c->frags_loaded = 0;
 }
 
 /* Loads the next run header; ICET_FALSE if it is not all there. */

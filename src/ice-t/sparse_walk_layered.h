@@ -8,8 +8,9 @@
  */
 
 #define ICETS_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETS_READ_RUN_EXTRA(p, c) \
-    ((c)->frags_left = (IceTSizeType)icetLoadU32(p))
+#define ICETS_READ_RUN_EXTRA(p, c)                                           \
+    ((c)->frags_left = (IceTSizeType)icetLoadU32(p),                         \
+     (c)->frags_loaded += (c)->frags_left)
 #define ICETS_WRITE_RUN_EXTRA(p, w) icetStoreU32((p), (IceTUInt)(w)->frags)
 #define ICETS_SECTION_BYTES(c, active)                                       \
     ((active) == 0 ? (IceTInt64)0                                            \
