@@ -260,7 +260,7 @@ int ref_export_intervals(IceTEnum color_format, const ref_interval *f,
         unsigned char *e = cp + cb * (size_t)i;
         memset(e, garbage ? 0x5A : 0, cb);
         /* alpha 0 makes the slot empty */
-        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {
+        if (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE) {   /* a byte alpha */
             e[3] = 0;
         } else {
             float zero = 0.0f;

@@ -647,7 +647,7 @@ static void run_case(const early_case *c)
                  " an odd cycle of ranks");
         th_config_end();
     }
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
     icetDisable(ICET_INTERLACE_IMAGES);
     scene_free(&s);
 }
@@ -727,7 +727,7 @@ static void draw_frame_case(IceTEnum cf)
         icetLayeredDrawCallback(NULL);
         th_config_end();
     }
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
     free(composited);
     scene_free(&s);
 }
@@ -1044,7 +1044,7 @@ static void zero_length_scene(const early_case *c)
         }
         th_config_end();
     }
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
     scene_free(&s);
 }
 
@@ -1161,7 +1161,7 @@ static void operation_errors(void)
     icetGetIntegerv(ICET_DEPTH_FORMAT, &value);
     TH_CHECK(value == 0xD0F2, "ICET_DEPTH_FORMAT is 0x%X after the errors",
              (unsigned)value);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
     th_config_end();
 }
 
@@ -1199,7 +1199,7 @@ static void no_leftover_state(void)
             IceTImage img;
             icetResetTiles();
             icetAddTile(0, 0, W, H, 0);
-            icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+            icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
             img = icetCompositeLayeredImage(color, depth, L, NULL, NULL,
                                             NULL, bg_colored);
             TH_CHECK_NO_ICET_ERROR();
@@ -1241,7 +1241,7 @@ static void no_leftover_state(void)
         }
         th_config_end();
     }
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
 }
 
 static void errors(void)
@@ -1386,7 +1386,7 @@ counts:
     free(all);
     free(color);
     free(depth);
-    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);
+    icetSetDepthFormat(ICET_IMAGE_DEPTH_FLOAT);  /* one depth again */
 }
 
 static void overflow_rule(void)
