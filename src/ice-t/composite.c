@@ -271,6 +271,30 @@ ICET_ALWAYS_INLINE IceTByte *icetEmitFragment(IceTByte *out,
     return out + frag;
 }
 
+/* The merged list of two single fragments x and y, from first on: the
+ * nearer, then the other (with intervals blended into it if they meet).
+ * Returns the fragments written, 1 or 2; two never overflow
+ * (IceTLayerCount holds at least 127). */
+ICET_ALWAYS_INLINE IceTSizeType icetMergeTwoFragments(
+                                            IceTByte *first,
+                                            const IceTByte *x,
+                                            const IceTByte *y,
+                                            const IceTSizeType color_bytes,
+                                            const IceTSizeType depth_bytes,
+                                            unsigned *overlap)
+{
+    const IceTSizeType frag = color_bytes + depth_bytes;
+    const int y_first = icetFragmentBefore(y, x, color_bytes, depth_bytes);
+    memcpy(first, y_first ? y : x, (size_t)frag);
+    if (depth_bytes == 8) {
+        return icetEmitFragment(first + frag, first, y_first ? x : y,
+                                color_bytes, depth_bytes, overlap)
+               == first + frag ? 1 : 2;
+    }
+    memcpy(first + frag, y_first ? x : y, (size_t)frag);
+    return 2;
+}
+
 /* Merges the next k records of f and b (both active) into w.  color_bytes
  * and depth_bytes (4, or 8 for intervals) are constants at every call, so
  * each instantiation has its own loop.  With intervals, fragments that
@@ -307,20 +331,11 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
          * says, this stays inside the sections the cursors checked). */
         const IceTSizeType rec = ICET_LAYER_COUNT_BYTES + frag;
         for (i = 0; i < k; i++) {
-            const IceTByte *a = pf + ICET_LAYER_COUNT_BYTES;
-            const IceTByte *c = pb + ICET_LAYER_COUNT_BYTES;
-            const int back_first = icetFragmentBefore(c, a, color_bytes,
-                                                      depth_bytes);
             IceTByte *first = out + ICET_LAYER_COUNT_BYTES;
-            IceTSizeType n = 2;
-            memcpy(first, back_first ? c : a, (size_t)frag);
-            if (early) {
-                n = icetEmitFragment(first + frag, first, back_first ? a : c,
-                                     color_bytes, depth_bytes, &overlap)
-                    == first + frag ? 1 : 2;
-            } else {
-                memcpy(first + frag, back_first ? a : c, (size_t)frag);
-            }
+            const IceTSizeType n = icetMergeTwoFragments(
+                first, pf + ICET_LAYER_COUNT_BYTES,
+                pb + ICET_LAYER_COUNT_BYTES, color_bytes, depth_bytes,
+                &overlap);
             icetStoreLayerCount(out, n);
             out = first + n*frag;
             frags += n;
@@ -354,21 +369,10 @@ ICET_ALWAYS_INLINE void icetMergeFragmentStretch(IceTSparseCursor *f,
         out += ICET_LAYER_COUNT_BYTES;
         first = out;
         if (nf == 1 && nb == 1) {
-            /* The common case; two never overflow (IceTLayerCount holds
-             * at least 127).  With intervals the second may meet the
-             * first: one fragment then. */
-            const int back_first = icetFragmentBefore(pb, pf, color_bytes,
-                                                      depth_bytes);
-            IceTSizeType n = 2;
-            memcpy(out, back_first ? pb : pf, (size_t)frag);
-            if (early) {
-                out = icetEmitFragment(out + frag, first, back_first ? pf : pb,
-                                       color_bytes, depth_bytes, &overlap);
-                n = out == first + frag ? 1 : 2;
-            } else {
-                memcpy(out + frag, back_first ? pf : pb, (size_t)frag);
-                out += 2*frag;
-            }
+            /* The common case. */
+            const IceTSizeType n = icetMergeTwoFragments(
+                first, pf, pb, color_bytes, depth_bytes, &overlap);
+            out = first + n*frag;
             pf += frag;
             pb += frag;
             icetStoreLayerCount(count_at, n);
