@@ -807,6 +807,9 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
       default: end = icetMergeBlendIntervalFloatDepth(front, back, n, runs);
                break;
     }
+    if (end != NULL && (!AtEndMergeIn(front) || !AtEndMergeIn(back))) {
+        end = NULL;     /* runs past the last pixel */
+    }
     icetTimingLayerMergeEnd();
     /* The cursors counted the fragments of every run they loaded. */
     icetLayeredAddBlended(front->frags_loaded + back->frags_loaded);

@@ -829,6 +829,13 @@ static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
     CursorInitLayered(back, icetSparseImageRunsConst(back_buffer),
                       (const IceTByte *)bh
                           + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
+    /* Each run's counts are checked as the merge loads it: an input may
+     * come straight from another rank (icetSparseImageUnpackageForMerge),
+     * and the check of a run just before it is merged reads bytes that
+     * stay in cache for the merge, where a walk of the whole image first
+     * would read it all twice. */
+    front->check_runs = 1;
+    back->check_runs = 1;
     *color_format_out = color_format;
     *depth_format_out = depth_format;
     *width_out = width;
@@ -871,6 +878,9 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
         end = color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
             ? icetCompositeSparseLayeredUByte(&front, &back, n, out)
             : icetCompositeSparseLayeredFloat(&front, &back, n, out);
+    }
+    if (end != NULL && (!AtEndLayered(&front) || !AtEndLayered(&back))) {
+        end = NULL;     /* runs past the last pixel */
     }
     icetTimingLayerMergeEnd();
     if (!icetLayeredCheckOverflow() && icetLayeredOverflowed()

@@ -351,32 +351,8 @@ IceTBoolean icetSparseLayeredPrepareOutput(IceTSparseImage out,
     return ICET_TRUE;
 }
 
-/* Every count is walked: a received image is trusted by the merge and the
- * blend afterwards.  Runs whose pixels all have the same count (1-layer
- * images and their merges) are checked without following the counts one
- * by one: their size once, then each count against the common value. */
-static IceTBoolean uniform_run(const IceTByte *rec,
-                               IceTInt64 room,
-                               IceTInt64 active,
-                               IceTInt64 frags,
-                               IceTSizeType fragment_bytes,
-                               IceTInt64 *run_bytes)
-{
-    IceTInt64 each, stride, i;
-    int differ = 0;
-    if (active == 0 || frags % active != 0) return ICET_FALSE;
-    each = frags/active;
-    if (each < 1 || each > ICET_LAYER_COUNT_MAX) return ICET_FALSE;
-    stride = ICET_LAYER_COUNT_BYTES + each*fragment_bytes;
-    if (room/stride < active) return ICET_FALSE;
-    for (i = 0; i < active; i++) {
-        differ |= icetLoadLayerCount(rec + i*stride) != each;
-    }
-    if (differ) return ICET_FALSE;
-    *run_bytes = active*stride;
-    return ICET_TRUE;
-}
-
+/* Every count is walked (icetLayeredRunCountsValid): a received image is
+ * trusted by what reads it afterwards. */
 IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
                                        IceTInt64 bytes,
                                        IceTInt64 num_pixels,
@@ -384,7 +360,7 @@ IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
 {
     IceTInt64 pos = 0, pixels = 0;
     while (pos < bytes) {
-        IceTInt64 inactive, active, frags, sum = 0, i, run_bytes = 0;
+        IceTInt64 inactive, active, frags, section;
         if (bytes - pos < ICET_LAYERED_RUN_HEADER_BYTES) return ICET_FALSE;
         inactive = icetLoadU32(runs + pos);
         active = icetLoadU32(runs + pos + 4);
@@ -392,23 +368,14 @@ IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
         pos += ICET_LAYERED_RUN_HEADER_BYTES;
         pixels += inactive + active;
         if (pixels > num_pixels) return ICET_FALSE;
-        if (uniform_run(runs + pos, bytes - pos, active, frags,
-                        fragment_bytes, &run_bytes)) {
-            pos += run_bytes;
-            continue;
+        section = active == 0 ? 0
+                : active*ICET_LAYER_COUNT_BYTES + frags*fragment_bytes;
+        if (section > bytes - pos
+            || !icetLayeredRunCountsValid(runs + pos, active, frags,
+                                          fragment_bytes)) {
+            return ICET_FALSE;
         }
-        for (i = 0; i < active; i++) {
-            IceTInt64 n;
-            if (bytes - pos < ICET_LAYER_COUNT_BYTES) return ICET_FALSE;
-            n = icetLoadLayerCount(runs + pos);
-            if (n < 1) return ICET_FALSE;
-            pos += ICET_LAYER_COUNT_BYTES;
-            /* n is below 2^31: the product cannot overflow. */
-            if (bytes - pos < n*fragment_bytes) return ICET_FALSE;
-            pos += n*fragment_bytes;
-            sum += n;
-        }
-        if (active > 0 && sum != frags) return ICET_FALSE;
+        pos += section;
     }
     return pixels == num_pixels;
 }

@@ -60,6 +60,39 @@ static inline void icetStoreLayerCount(IceTByte *p, IceTSizeType n)
     memcpy(p, &v, sizeof(v));
 }
 
+/* The records of one layered run whose section (active count bytes and
+ * frags fragments of unit bytes from rec on) is known to lie in the
+ * buffer: every count is 1 .. ICET_LAYER_COUNT_MAX and they sum to frags,
+ * so the records fill the section exactly.  No read leaves the section:
+ * a count is read only while the fragments before it leave room for it.
+ * Records that all have the run's mean count (1-layer images and their
+ * merges) are checked at a fixed stride, without following the counts. */
+static inline IceTBoolean icetLayeredRunCountsValid(const IceTByte *rec,
+                                                    IceTInt64 active,
+                                                    IceTInt64 frags,
+                                                    IceTSizeType unit)
+{
+    IceTInt64 i, sum = 0;
+    if (active == 0) return ICET_TRUE;
+    if (frags % active == 0) {
+        const IceTInt64 each = frags/active;
+        const IceTInt64 stride = ICET_LAYER_COUNT_BYTES + each*unit;
+        int differ = 0;
+        if (each < 1 || each > ICET_LAYER_COUNT_MAX) return ICET_FALSE;
+        for (i = 0; i < active; i++) {
+            differ |= icetLoadLayerCount(rec + i*stride) != each;
+        }
+        if (!differ) return ICET_TRUE;
+    }
+    for (i = 0; i < active; i++) {
+        const IceTInt64 n = icetLoadLayerCount(rec);
+        if (n < 1 || n > frags - sum) return ICET_FALSE;
+        sum += n;
+        rec += ICET_LAYER_COUNT_BYTES + n*unit;
+    }
+    return sum == frags;
+}
+
 /* Bytes and fragments of the next k records of a layered run (split and
  * composite).  A whole rest of run comes from the run's fragment total; a
  * part walks the counts, clamped to that total, so corrupt counts cannot

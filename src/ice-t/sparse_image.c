@@ -276,7 +276,8 @@ static IceTBoolean runs_valid(const IceTByte *data,
 
 /* Layered images have no size bound (the layer count is not stored), so
  * every run and count is walked instead. */
-static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
+static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header,
+                                         IceTBoolean walk_runs)
 {
     IceTSparseImage image = icetSparseImageNull();
     const IceTEnum color_format =
@@ -296,7 +297,7 @@ static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
     }
     num_pixels = (IceTInt64)header[ICET_IMAGE_WIDTH_INDEX]
         *header[ICET_IMAGE_HEIGHT_INDEX];
-    if (!icetSparseLayeredRunsValid(
+    if (walk_runs && !icetSparseLayeredRunsValid(
             (const IceTByte *)buffer + ICET_IMAGE_HEADER_BYTES,
             used - ICET_IMAGE_HEADER_BYTES, num_pixels,
             icetLayeredFragmentBytes(color_format, depth_format))) {
@@ -319,6 +320,7 @@ static IceTSparseImage unpackage_layered(IceTVoid *buffer, IceTInt *header)
  * (field 5) becomes the received pixel count; the buffer is written only
  * when the image is valid. */
 static IceTSparseImage unpackage(IceTVoid *buffer, IceTBoolean walk_runs,
+                                 IceTBoolean walk_layered,
                                  IceTInt64 max_bytes)
 {
     IceTSparseImage image = icetSparseImageNull();
@@ -342,7 +344,7 @@ static IceTSparseImage unpackage(IceTVoid *buffer, IceTBoolean walk_runs,
                            (long long)max_bytes);
             return image;
         }
-        return unpackage_layered(buffer, header);
+        return unpackage_layered(buffer, header, walk_layered);
     }
     color_format = (IceTEnum)header[ICET_IMAGE_COLOR_FORMAT_INDEX];
     depth_format = (IceTEnum)header[ICET_IMAGE_DEPTH_FORMAT_INDEX];
@@ -381,11 +383,17 @@ static IceTSparseImage unpackage(IceTVoid *buffer, IceTBoolean walk_runs,
 IceTSparseImage
 icetSparseImageUnpackageFromReceive(IceTVoid *buffer)
 {
-    return unpackage(buffer, ICET_TRUE, (IceTInt64)0x7FFFFFFF);
+    return unpackage(buffer, ICET_TRUE, ICET_TRUE, (IceTInt64)0x7FFFFFFF);
 }
 
 IceTSparseImage
 icetSparseImageUnpackageReceived(IceTVoid *buffer, IceTSizeType num_bytes)
 {
-    return unpackage(buffer, ICET_FALSE, (IceTInt64)num_bytes);
+    return unpackage(buffer, ICET_FALSE, ICET_TRUE, (IceTInt64)num_bytes);
+}
+
+IceTSparseImage
+icetSparseImageUnpackageForMerge(IceTVoid *buffer, IceTSizeType num_bytes)
+{
+    return unpackage(buffer, ICET_FALSE, ICET_FALSE, (IceTInt64)num_bytes);
 }

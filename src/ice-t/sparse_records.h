@@ -48,6 +48,9 @@ typedef struct {
     const IceTFloat *blend_bg;  /* a merge that blends: the background it
                                    puts under (on its front cursor) */
     IceTInt64 frags_loaded;     /* layered: fragments of the runs loaded */
+    int check_runs;             /* layered: check each run's counts as it
+                                   is loaded (a received image nothing
+                                   walked before) */
 } IceTSparseCursor;
 
 /* inactive and active are apart for the same reason as the cursor's. */
@@ -276,6 +279,14 @@ static inline IceTByte *icetStateBufferSlots(IceTEnum pname,
  * interlace).  Layered images are walked as before: their decoders rely on
  * it.  One read pass less over every received image. */
 IceTSparseImage icetSparseImageUnpackageReceived(IceTVoid *buffer,
+                                                 IceTSizeType num_bytes);
+/* The same without the walk of a layered image's counts either, for an
+ * image that only a merge reads (icetCompressedCompressedComposite, the
+ * last merge that blends): its cursors check each run's counts as they
+ * load the run and fail the merge on corrupt ones (ICET_INVALID_VALUE).
+ * Split, blend, decode, copy or send such an image and nothing has
+ * checked it. */
+IceTSparseImage icetSparseImageUnpackageForMerge(IceTVoid *buffer,
                                                  IceTSizeType num_bytes);
 
 /* ---- Encoding straight into parts (compress.c) --------------------------- */

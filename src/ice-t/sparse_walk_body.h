@@ -44,6 +44,9 @@
  *   ICETS_SECTION_BYTES(c, active)  bytes of the records of a run whose
  *                         header c just read, as IceTInt64 (default
  *                         active * c->unit).
+ *   ICETS_CHECK_RUN(c, records, active)  nonzero when the records of the
+ *                         run whose header c just read (fitting the
+ *                         buffer) are consistent with it (default 1).
  *   ICETS_SKIP_RECORDS(c, k, bytes, frags)  sets IceTSizeType bytes and
  *                         frags to the size and fragment count of the next
  *                         k records at c->pos (default k * c->unit, 0).
@@ -71,6 +74,9 @@
 #ifndef ICETS_SECTION_BYTES
 #define ICETS_SECTION_BYTES(c, active) ((IceTInt64)(active)*(c)->unit)
 #endif
+#ifndef ICETS_CHECK_RUN
+#define ICETS_CHECK_RUN(c, records, active) 1
+#endif
 #ifndef ICETS_SKIP_RECORDS
 #define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
     do { (bytes) = (k)*(c)->unit; (frags) = 0; } while (0)
@@ -97,6 +103,7 @@ ICETS_STATIC_ void ICETS_NAME(CursorInit)(IceTSparseCursor *c,
     c->unit = unit;
     c->blend_bg = NULL;
     c->frags_loaded = 0;
+    c->check_runs = 0;
 }
 
 /* Loads the next run header; ICET_FALSE if it is not all there. */
@@ -109,7 +116,8 @@ ICETS_STATIC_ IceTBoolean ICETS_NAME(LoadRun)(IceTSparseCursor *c)
     ICETS_READ_RUN_EXTRA(c->pos + 8, c);
     if (!icetRunFits(inactive, active, c->pixels_left,
                      ICETS_SECTION_BYTES(c, active),
-                     (IceTInt64)(c->end - c->pos - ICETS_RUN_HEADER_BYTES))) {
+                     (IceTInt64)(c->end - c->pos - ICETS_RUN_HEADER_BYTES))
+        || !ICETS_CHECK_RUN(c, c->pos + ICETS_RUN_HEADER_BYTES, active)) {
         return ICET_FALSE;
     }
     c->pos += ICETS_RUN_HEADER_BYTES;
@@ -117,6 +125,19 @@ ICETS_STATIC_ IceTBoolean ICETS_NAME(LoadRun)(IceTSparseCursor *c)
     c->active_left = (IceTSizeType)active;
     c->pixels_left -= (IceTSizeType)(inactive + active);
     return ICET_TRUE;
+}
+
+/* After every pixel was read: ICET_TRUE when only empty runs are left
+ * (what a walk of the whole input would accept). */
+ICETS_STATIC_ IceTBoolean ICETS_NAME(AtEnd)(IceTSparseCursor *c)
+{
+    while (c->pos < c->end) {
+        if (!ICETS_NAME(LoadRun)(c) || c->inactive_left != 0
+            || c->active_left != 0) {
+            return ICET_FALSE;
+        }
+    }
+    return c->inactive_left == 0 && c->active_left == 0;
 }
 
 ICETS_STATIC_ IceTBoolean ICETS_NAME(Skip)(IceTSparseCursor *c, IceTSizeType n)
@@ -241,5 +262,6 @@ ICETS_STATIC_ IceTBoolean ICETS_NAME(Copy)(IceTSparseCursor *c, IceTSizeType n,
 #undef ICETS_READ_RUN_EXTRA
 #undef ICETS_WRITE_RUN_EXTRA
 #undef ICETS_SECTION_BYTES
+#undef ICETS_CHECK_RUN
 #undef ICETS_SKIP_RECORDS
 #undef ICETS_STATIC_

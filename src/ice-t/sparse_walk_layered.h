@@ -16,5 +16,10 @@
     ((active) == 0 ? (IceTInt64)0                                            \
      : (IceTInt64)(active)*ICET_LAYER_COUNT_BYTES                            \
        + (IceTInt64)(IceTUInt)(c)->frags_left*(c)->unit)
+#define ICETS_CHECK_RUN(c, records, active)                                 \
+    (!(c)->check_runs                                                        \
+     || icetLayeredRunCountsValid((records), (IceTInt64)(active),            \
+                                  (IceTInt64)(IceTUInt)(c)->frags_left,      \
+                                  (c)->unit))
 #define ICETS_SKIP_RECORDS(c, k, bytes, frags) \
     icetLayeredSkipRecords((c), (k), &(bytes), &(frags))

@@ -167,18 +167,23 @@ static IceTSparseImage icetStrategyClearedImageIn(IceTEnum pname,
     return icetGetStateBufferSparseImage(pname, width, height);
 }
 
+/* for_merge: the image goes into a merge and nowhere else
+ * (icetSparseImageUnpackageForMerge). */
 static IceTSparseImage unpackReceived(IceTEnum pname,
                                       IceTVoid *buffer,
                                       IceTSizeType num_bytes,
                                       IceTSparseImage like,
-                                      int rank)
+                                      int rank,
+                                      IceTBoolean for_merge)
 {
     IceTSizeType width = icetSparseImageGetWidth(like);
     IceTSizeType height = icetSparseImageGetHeight(like);
     IceTSparseImage image = icetSparseImageNull();
 
     if (buffer != NULL) {
-        image = icetSparseImageUnpackageReceived(buffer, num_bytes);
+        image = for_merge
+              ? icetSparseImageUnpackageForMerge(buffer, num_bytes)
+              : icetSparseImageUnpackageReceived(buffer, num_bytes);
     }
     if (icetSparseImageIsNull(image)) {
         /* Unpackage or the receive already raised the error. */
@@ -206,16 +211,25 @@ static IceTSparseImage unpackReceived(IceTEnum pname,
     return image;
 }
 
-IceTSparseImage icetStrategyRecvImage(IceTEnum pname,
-                                      IceTSparseImage like,
-                                      int rank,
-                                      int tag)
+static IceTSparseImage recvImage(IceTEnum pname,
+                                 IceTSparseImage like,
+                                 int rank,
+                                 int tag,
+                                 IceTBoolean for_merge)
 {
     IceTSizeType max_bytes = receiveBound(like);
     IceTSizeType num_bytes = 0;
     IceTVoid *buffer = icetCommRecvSized(pname, rank, tag,
                                          max_bytes, &num_bytes);
-    return unpackReceived(pname, buffer, num_bytes, like, rank);
+    return unpackReceived(pname, buffer, num_bytes, like, rank, for_merge);
+}
+
+IceTSparseImage icetStrategyRecvImage(IceTEnum pname,
+                                      IceTSparseImage like,
+                                      int rank,
+                                      int tag)
+{
+    return recvImage(pname, like, rank, tag, ICET_FALSE);
 }
 
 IceTSparseImage icetStrategySendRecvImage(IceTSparseImage send_image,
@@ -235,7 +249,8 @@ IceTSparseImage icetStrategySendRecvImage(IceTSparseImage send_image,
     buffer = icetCommSendrecvSized(send_buffer, send_size, dest_rank, tag,
                                    recv_pname, src_rank, tag,
                                    max_bytes, &num_bytes);
-    return unpackReceived(recv_pname, buffer, num_bytes, like, src_rank);
+    return unpackReceived(recv_pname, buffer, num_bytes, like, src_rank,
+                          ICET_FALSE);
 }
 
 /* ---- Splitting -------------------------------------------------------- */
@@ -392,7 +407,8 @@ static IceTBoolean roundPost(IceTRoundMessages *m,
 
 /* The image of step s (1 .. k-1), waited for or received now.  Layered
  * receives alternate two buffers: an image waits in its buffer for at most
- * one further receive. */
+ * one further receive.  Every image received here goes into one merge of
+ * the chain, whose cursors check a layered image's counts run by run. */
 static IceTSparseImage roundReceive(IceTRoundMessages *m,
                                     IceTInt step,
                                     IceTSparseImage like,
@@ -402,15 +418,15 @@ static IceTSparseImage roundReceive(IceTRoundMessages *m,
     IceTByte *buffer;
     IceTSizeType num_bytes;
     if (m->layered) {
-        return icetStrategyRecvImage((step % 2) ? ICET_SI_RECEIVE_BUF_A
-                                                : ICET_SI_RECEIVE_BUF_B,
-                                     like, rank, tag);
+        return recvImage((step % 2) ? ICET_SI_RECEIVE_BUF_A
+                                    : ICET_SI_RECEIVE_BUF_B,
+                         like, rank, tag, ICET_TRUE);
     }
     buffer = m->slots + (size_t)(step - 1)*(size_t)m->bound;
     num_bytes = icetCommWaitReceived(&m->recvs[step - 1], m->bound);
     return unpackReceived(ICET_SI_RECEIVE_BUF_B,
                           num_bytes >= 0 ? buffer : NULL, num_bytes, like,
-                          rank);
+                          rank, ICET_FALSE);
 }
 
 static void roundFinish(IceTRoundMessages *m)

@@ -5,8 +5,9 @@
  * one-rank MPI communicator.  Nothing may crash, read or write out of
  * bounds or hang; errors are expected and ignored.
  *
- * An input is one selector byte (composite mode, colour format, and
- * whether the receive knows the message length) and then the message.
+ * An input is one selector byte (composite mode, colour format,
+ * whether the receive knows the message length, and bit 0x10: unpackaged
+ * for a merge and only merged) and then the message.
  * With ICET_FUZZ_SEEDS=DIR in the environment the program writes a seed
  * corpus of valid messages (classic and layered, every mode) into DIR and
  * exits: the tests make the corpus themselves (tests/fuzz/run.cmake). */
@@ -117,6 +118,23 @@ static void walk_all(IceTSparseImage image)
     icetGetError();
 }
 
+/* An image unpackaged for a merge (icetSparseImageUnpackageForMerge):
+ * nothing walked its counts, so only the merges may read it, and they
+ * must check each run as they load it. */
+static void merge_only(IceTSparseImage image)
+{
+    IceTSparseImage merged;
+    merged = icetCompressedCompressedCompositeAlloc(image, image,
+                                                    ICET_STRATEGY_BUFFER_5);
+    if (!icetSparseImageIsNull(merged)) {
+        icetSparseLayeredBlend(merged, ICET_STRATEGY_BUFFER_6);
+    }
+    icetLayeredSetOverflowCheck(ICET_FALSE);
+    icetSparseLayeredMergeBlendAlloc(image, image, ICET_STRATEGY_BUFFER_7);
+    icetLayeredSetOverflowCheck(ICET_TRUE);
+    icetGetError();
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     IceTByte *message;
@@ -130,7 +148,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     message = malloc(length > 0 ? length : 1);
     if (message == NULL) return 0;
     memcpy(message, data + 1, length);
-    if (length >= 28) {
+    if (length >= 28 && (data[0] & 0x10)) {
+        image = icetSparseImageUnpackageForMerge(message,
+                                                 (IceTSizeType)length);
+        icetGetError();
+        if (!icetSparseImageIsNull(image)
+            && icetSparseImageIsLayered(image)) {
+            merge_only(image);
+        }
+    } else if (length >= 28) {
         if (data[0] & 0x8) {
             image = icetSparseImageUnpackageReceived(message,
                                                      (IceTSizeType)length);
@@ -229,6 +255,7 @@ static void write_seeds(const char *dir)
         icetGetError();
         write_seed(dir, index++, which, sparse);
         write_seed(dir, index++, which | 0x8, sparse);
+        if (layered) write_seed(dir, index++, which | 0x18, sparse);
     }
 }
 
