@@ -764,10 +764,256 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 #define ICETCC_COPY(c, w, k)   icetBlendCopyStretch((c), (w), (k), 1, 8, 1)
 #include "cc_composite_body.h"
 
+/* ---- Merging many and blending in one pass --------------------------------
+ *
+ * A round that ends a piece's compositing with m > 2 parts (radix-k with
+ * k > 2) would merge two at a time, writing lists the next merge reads
+ * again, and blend in the last merge.  Walking all m cursors at once, a
+ * stretch where every input is in the same state at a time, blends the
+ * back-most of the m last fragments first: for lists sorted by
+ * icetFragmentBefore that is the reverse of the order the pairwise merges
+ * give, so every pixel is blended with the same operations in the same
+ * order as there, and the output is the same bytes.  Depths of one float
+ * (intervals blend early in the merges before the last, which this walk
+ * has none of). */
+
+/* Of lists x and y (fragments [start, end)), the one whose last fragment
+ * lies behind the other's, or the one that has fragments left (x when
+ * neither has). */
+ICET_ALWAYS_INLINE IceTInt icetManyBehind(const IceTByte *const *start,
+                                          const IceTByte *const *end,
+                                          IceTInt x,
+                                          IceTInt y,
+                                          const IceTSizeType frag,
+                                          const IceTSizeType color_bytes)
+{
+    if (end[y] == start[y]) return x;
+    if (end[x] == start[x]) return y;
+    return icetFragmentBefore(end[y] - frag, end[x] - frag, color_bytes, 4)
+         ? x : y;
+}
+
+/* Lists x and y (fragments [start, end), each front to back) merged as
+ * pointers into ptr, front to back; returns their number. */
+#define ICET_MANY_SHORT 64
+ICET_ALWAYS_INLINE IceTSizeType icetManyMergePointers(const IceTByte *xs,
+                                                      const IceTByte *xe,
+                                                      const IceTByte *ys,
+                                                      const IceTByte *ye,
+                                                      const IceTByte **ptr,
+                                                      const IceTSizeType frag,
+                                                      const IceTSizeType color_bytes)
+{
+    IceTSizeType n = 0;
+    while (xs < xe && ys < ye) {
+        if (icetFragmentBefore(ys, xs, color_bytes, 4)) {
+            ptr[n++] = ys;
+            ys += frag;
+        } else {
+            ptr[n++] = xs;
+            xs += frag;
+        }
+    }
+    for (; xs < xe; xs += frag) ptr[n++] = xs;
+    for (; ys < ye; ys += frag) ptr[n++] = ys;
+    return n;
+}
+
+/* The next k pixels of the m (3 or 4) cursors in `on` (all active
+ * there). */
+ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
+                                                  IceTInt m,
+                                                  IceTSparseWriter *w,
+                                                  IceTSizeType k,
+                                                  const IceTFloat *bg,
+                                                  const int is_float,
+                                                  const int with_depth)
+{
+    const IceTSizeType color_bytes = is_float ? 16 : 4;
+    const IceTSizeType frag = color_bytes + 4;
+    const IceTByte *pos[ICET_MERGE_MANY_MAX], *start[ICET_MERGE_MANY_MAX];
+    const IceTByte *end[ICET_MERGE_MANY_MAX];
+    IceTSizeType left[ICET_MERGE_MANY_MAX];
+    IceTByte *out = w->out;
+    IceTSizeType p;
+    IceTInt j;
+
+    for (j = 0; j < m; j++) {
+        pos[j] = on[j]->pos;
+        left[j] = on[j]->frags_left;
+    }
+    for (p = 0; p < k; p++) {
+        const IceTByte *near = NULL;
+        IceTFloat r = bg[0], g = bg[1], bl = bg[2], a = bg[3];
+        for (j = 0; j < m; j++) {
+            IceTSizeType n = icetLoadLayerCount(pos[j]);
+            if (n > left[j]) n = left[j];   /* corrupt: clamp */
+            left[j] -= n;
+            start[j] = pos[j] + ICET_LAYER_COUNT_BYTES;
+            end[j] = start[j] + n*frag;
+            pos[j] = end[j];
+            if (n > 0 && (near == NULL
+                          || icetFragmentBefore(start[j], near,
+                                                color_bytes, 4))) {
+                near = start[j];
+            }
+        }
+        for (; j < ICET_MERGE_MANY_MAX; j++) start[j] = end[j] = NULL;
+        if (end[0] - start[0] + end[1] - start[1] <= ICET_MANY_SHORT*frag
+            && end[2] - start[2] + end[3] - start[3]
+                   <= ICET_MANY_SHORT*frag) {
+            /* Short lists (nearly all): each pair merged into a list of
+             * pointers on the stack, then the two blended from their back
+             * ends, two comparisons a fragment as in the chain of merges
+             * but nothing written to memory. */
+            const IceTByte *p01[ICET_MANY_SHORT], *p23[ICET_MANY_SHORT];
+            IceTSizeType i01 = icetManyMergePointers(start[0], end[0],
+                                                     start[1], end[1], p01,
+                                                     frag, color_bytes);
+            IceTSizeType i23 = icetManyMergePointers(start[2], end[2],
+                                                     start[3], end[3], p23,
+                                                     frag, color_bytes);
+            while (i01 > 0 && i23 > 0) {
+                const IceTByte *x = p01[i01 - 1], *y = p23[i23 - 1], *take;
+                if (icetFragmentBefore(y, x, color_bytes, 4)) {
+                    take = x;
+                    i01--;
+                } else {
+                    take = y;
+                    i23--;
+                }
+                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a);
+            }
+            while (i01 > 0) {
+                i01--;
+                ICET_BLEND_FRAGMENT(p01[i01], is_float, r, g, bl, a);
+            }
+            while (i23 > 0) {
+                i23--;
+                ICET_BLEND_FRAGMENT(p23[i23], is_float, r, g, bl, a);
+            }
+        } else {
+            /* A tournament of the two pairs, fragment by fragment: the
+             * back-most remaining fragment of each pair, then of the two;
+             * taking one replays only its pair. */
+            IceTInt w01 = icetManyBehind(start, end, 0, 1, frag, color_bytes);
+            IceTInt w23 = icetManyBehind(start, end, 2, 3, frag, color_bytes);
+            for (;;) {
+                const IceTInt from =
+                    icetManyBehind(start, end, w01, w23, frag, color_bytes);
+                const IceTByte *take;
+                if (end[from] == start[from]) break;   /* all blended */
+                take = end[from] - frag;
+                end[from] = take;
+                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a);
+                if (from < 2) {
+                    w01 = icetManyBehind(start, end, 0, 1, frag, color_bytes);
+                } else {
+                    w23 = icetManyBehind(start, end, 2, 3, frag, color_bytes);
+                }
+            }
+        }
+        icetStoreBlended(out, r, g, bl, a, is_float);
+        out += color_bytes;
+        if (with_depth) {
+            ICET_PUT_FRONT_DEPTH(out, near, color_bytes);
+            out += 4;
+        }
+    }
+    for (j = 0; j < m; j++) {
+        on[j]->pos = pos[j];
+        on[j]->frags_left = left[j];
+        on[j]->active_left -= k;
+    }
+    w->out = out;
+    w->active += (IceTUInt)k;
+}
+
+/* The m cursors' pixels merged and blended into runs from out on; the end
+ * of the output, or NULL when an input's runs are corrupt. */
+ICET_ALWAYS_INLINE IceTByte *icetMergeBlendManyWalk(IceTSparseCursor *c,
+                                                    IceTInt m,
+                                                    IceTSizeType num_pixels,
+                                                    IceTByte *out,
+                                                    const int is_float,
+                                                    const int with_depth)
+{
+    IceTSparseWriter writer;
+    IceTSparseWriter *w = &writer;
+    IceTSizeType left = num_pixels;
+    IceTSparseCursor *on[ICET_MERGE_MANY_MAX];
+    IceTInt i;
+
+    WriterBeginBlendOut(w, out);
+    while (left > 0) {
+        IceTSizeType k = left;
+        IceTInt num_on = 0;
+        for (i = 0; i < m; i++) {
+            IceTSparseCursor *ci = &c[i];
+            while (ci->inactive_left == 0 && ci->active_left == 0) {
+                if (!LoadRunMergeIn(ci)) return NULL;
+            }
+            if (ci->inactive_left > 0) {
+                if (ci->inactive_left < k) k = ci->inactive_left;
+            } else {
+                if (ci->active_left < k) k = ci->active_left;
+                on[num_on++] = ci;
+            }
+        }
+        for (i = 0; i < m; i++) {
+            if (c[i].inactive_left > 0) c[i].inactive_left -= k;
+        }
+        if (num_on == 0) {
+            WriterAddInactiveBlendOut(w, k);
+        } else if (num_on == 1) {
+            icetBlendCopyStretch(on[0], w, k, is_float, 4, with_depth);
+        } else if (num_on == 2) {
+            icetMergeBlendStretch(on[0], on[1], w, k, is_float, 4,
+                                  with_depth);
+            on[0]->active_left -= k;
+            on[1]->active_left -= k;
+            w->active += (IceTUInt)k;
+        } else {
+            icetMergeBlendManyStretch(on, num_on, w, k, c[0].blend_bg,
+                                      is_float, with_depth);
+        }
+        left -= k;
+    }
+    return WriterEndBlendOut(w);
+}
+
+static IceTByte *icetMergeBlendManyUByte(IceTSparseCursor *c, IceTInt m,
+                                         IceTSizeType n, IceTByte *out)
+{
+    return icetMergeBlendManyWalk(c, m, n, out, 0, 0);
+}
+static IceTByte *icetMergeBlendManyUByteDepth(IceTSparseCursor *c, IceTInt m,
+                                              IceTSizeType n, IceTByte *out)
+{
+    return icetMergeBlendManyWalk(c, m, n, out, 0, 1);
+}
+static IceTByte *icetMergeBlendManyFloat(IceTSparseCursor *c, IceTInt m,
+                                         IceTSizeType n, IceTByte *out)
+{
+    return icetMergeBlendManyWalk(c, m, n, out, 1, 0);
+}
+static IceTByte *icetMergeBlendManyFloatDepth(IceTSparseCursor *c, IceTInt m,
+                                              IceTSizeType n, IceTByte *out)
+{
+    return icetMergeBlendManyWalk(c, m, n, out, 1, 1);
+}
+
 #undef ICET_PUT_FRONT_DEPTH
 
-IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
-                                            IceTSparseCursor *back,
+IceTBoolean icetLayeredBackgroundFills(IceTEnum color_format)
+{
+    IceTLayeredBackground bg;
+    icetLayeredReadBackground(color_format, &bg);
+    return icetBlendFills(color_format, &bg) ? ICET_TRUE : ICET_FALSE;
+}
+
+IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *c,
+                                            IceTInt m,
                                             IceTEnum color_format,
                                             IceTEnum depth_format,
                                             IceTSizeType width,
@@ -779,40 +1025,61 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
     IceTSparseImage out;
     IceTByte *runs, *end;
     IceTSizeType n;
-    int is_float, with_depth;
+    IceTInt64 loaded = 0;
+    IceTInt i;
+    int is_float, with_depth, ended = 1;
 
+    if (m < 2 || m > ICET_MERGE_MANY_MAX
+        || (m > 2 && depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL)) {
+        icetRaiseError(ICET_SANITY_CHECK_FAIL, "%s: cannot merge %d images"
+                       " in one pass.", who, (int)m);
+        return icetSparseImageNull();
+    }
     icetLayeredReadBackground(color_format, &bg);
     if (icetBlendFills(color_format, &bg)) return icetSparseImageNull();
     out = icetBlendedImageInBuffer(buffer_pname, color_format, width, height,
                                    0, who);
     if (icetSparseImageHeader(out) == NULL) return out;
     /* bg outlives the merge below, which reads it through the cursors. */
-    front->blend_bg = bg.color;
-    back->blend_bg = bg.color;
+    for (i = 0; i < m; i++) c[i].blend_bg = bg.color;
     is_float = icetColorFormatBytes(color_format) == 16;
     with_depth = icetSparseImageGetDepthFormat(out) == ICET_IMAGE_DEPTH_FLOAT;
     runs = icetSparseImageRuns(out);
     icetTimingLayerMergeBegin();
     n = width*height;
-    switch ((depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL ? 4 : 0)
-            | (is_float ? 2 : 0) | (with_depth ? 1 : 0)) {
-      case 0: end = icetMergeBlendUByte(front, back, n, runs); break;
-      case 1: end = icetMergeBlendUByteDepth(front, back, n, runs); break;
-      case 2: end = icetMergeBlendFloat(front, back, n, runs); break;
-      case 3: end = icetMergeBlendFloatDepth(front, back, n, runs); break;
-      case 4: end = icetMergeBlendIntervalUByte(front, back, n, runs); break;
-      case 5: end = icetMergeBlendIntervalUByteDepth(front, back, n, runs);
-              break;
-      case 6: end = icetMergeBlendIntervalFloat(front, back, n, runs); break;
-      default: end = icetMergeBlendIntervalFloatDepth(front, back, n, runs);
-               break;
+    if (m > 2) {
+        switch ((is_float ? 2 : 0) | (with_depth ? 1 : 0)) {
+          case 0: end = icetMergeBlendManyUByte(c, m, n, runs); break;
+          case 1: end = icetMergeBlendManyUByteDepth(c, m, n, runs); break;
+          case 2: end = icetMergeBlendManyFloat(c, m, n, runs); break;
+          default: end = icetMergeBlendManyFloatDepth(c, m, n, runs); break;
+        }
+    } else {
+        IceTSparseCursor *front = &c[0], *back = &c[1];
+        switch ((depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL ? 4 : 0)
+                | (is_float ? 2 : 0) | (with_depth ? 1 : 0)) {
+          case 0: end = icetMergeBlendUByte(front, back, n, runs); break;
+          case 1: end = icetMergeBlendUByteDepth(front, back, n, runs); break;
+          case 2: end = icetMergeBlendFloat(front, back, n, runs); break;
+          case 3: end = icetMergeBlendFloatDepth(front, back, n, runs); break;
+          case 4: end = icetMergeBlendIntervalUByte(front, back, n, runs);
+                  break;
+          case 5: end = icetMergeBlendIntervalUByteDepth(front, back, n,
+                                                         runs);
+                  break;
+          case 6: end = icetMergeBlendIntervalFloat(front, back, n, runs);
+                  break;
+          default: end = icetMergeBlendIntervalFloatDepth(front, back, n,
+                                                          runs);
+                   break;
+        }
     }
-    if (end != NULL && (!AtEndMergeIn(front) || !AtEndMergeIn(back))) {
-        end = NULL;     /* runs past the last pixel */
-    }
+    for (i = 0; i < m && end != NULL; i++) ended &= AtEndMergeIn(&c[i]);
+    if (!ended) end = NULL;     /* runs past the last pixel */
     icetTimingLayerMergeEnd();
     /* The cursors counted the fragments of every run they loaded. */
-    icetLayeredAddBlended(front->frags_loaded + back->frags_loaded);
+    for (i = 0; i < m; i++) loaded += c[i].frags_loaded;
+    icetLayeredAddBlended(loaded);
     if (end == NULL) {
         icetRaiseError(ICET_INVALID_VALUE, "%s: corrupt sparse image runs.",
                        who);

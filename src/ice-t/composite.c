@@ -908,15 +908,60 @@ IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
     static const char who[] = "icetSparseLayeredMergeBlendAlloc";
     IceTEnum color_format, depth_format;
     IceTSizeType width, height;
-    IceTSparseCursor fc, bc;
+    IceTSparseCursor c[2];
     /* A pixel that could overflow keeps its front-most fragments: that
      * cut needs the merged list. */
     if (icetLayeredCheckOverflow()) return icetSparseImageNull();
-    if (!icetLayeredMergeInputs(front, back, who, &fc, &bc, &color_format,
-                                &depth_format, &width, &height)) {
+    if (!icetLayeredMergeInputs(front, back, who, &c[0], &c[1],
+                                &color_format, &depth_format, &width,
+                                &height)) {
         return icetSparseImageNull();
     }
-    return icetSparseLayeredMergeBlend(&fc, &bc, color_format, depth_format,
+    return icetSparseLayeredMergeBlend(c, 2, color_format, depth_format,
+                                       width, height, buffer_pname, who);
+}
+
+IceTBoolean icetLayeredMergeBlendManyFits(const IceTSparseImage image)
+{
+    IceTEnum color_format;
+    if (!icetSparseImageIsLayered(image) || icetLayeredCheckOverflow()
+        || icetSparseImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT) {
+        return ICET_FALSE;
+    }
+    color_format = icetSparseImageGetColorFormat(image);
+    return (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
+            || color_format == ICET_IMAGE_COLOR_RGBA_FLOAT)
+        && !icetLayeredBackgroundFills(color_format);
+}
+
+IceTSparseImage
+icetSparseLayeredMergeBlendManyAlloc(const IceTSparseImage *images,
+                                     IceTInt count,
+                                     IceTEnum buffer_pname)
+{
+    static const char who[] = "icetSparseLayeredMergeBlendManyAlloc";
+    IceTEnum color_format, depth_format;
+    IceTSizeType width, height;
+    IceTSparseCursor c[ICET_MERGE_MANY_MAX];
+    IceTInt i;
+    if (count < 2 || count > ICET_MERGE_MANY_MAX) {
+        icetRaiseError(ICET_INVALID_VALUE, "%s: %d images.", who,
+                       (int)count);
+        return icetSparseImageNull();
+    }
+    if (icetLayeredCheckOverflow()) return icetSparseImageNull();
+    for (i = 1; i < count; i++) {
+        /* Each against the first (which is set up again each time). */
+        if (!icetLayeredMergeInputs(images[0], images[i], who, &c[0], &c[i],
+                                    &color_format, &depth_format, &width,
+                                    &height)) {
+            return icetSparseImageNull();
+        }
+    }
+    if (count > 2 && depth_format == ICET_IMAGE_DEPTH_FLOAT_INTERVAL) {
+        return icetSparseImageNull();
+    }
+    return icetSparseLayeredMergeBlend(c, count, color_format, depth_format,
                                        width, height, buffer_pname, who);
 }
 

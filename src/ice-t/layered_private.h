@@ -227,15 +227,17 @@ IceTInt64 icetBlendedImageBound64(IceTInt64 num_pixels,
                                   IceTEnum color_format);
 
 /* The last merge of a piece, blended in the same pass
- * (blend_layered.c): the inputs' cursors (fresh, over width x height
- * pixels of layered color_format) merged and blended into the classic
- * sparse image icetSparseLayeredBlend would make of their merge, in state
- * buffer buffer_pname.  The caller rules out overflowing counts.  Returns
- * the null image, reading nothing and raising nothing, when the frame's
- * background needs records for empty pixels; after a corrupt input, a
- * cleared image (raised). */
-IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
-                                            IceTSparseCursor *back,
+ * (blend_layered.c): the m (2 .. ICET_MERGE_MANY_MAX) inputs' cursors
+ * c[0 .. m-1] (fresh, over width x height pixels of layered color_format;
+ * more than two only with depths of one float) merged and blended into the
+ * classic sparse image icetSparseLayeredBlend would make of their merge,
+ * in state buffer buffer_pname.  The caller rules out overflowing counts.
+ * Returns the null image, reading nothing and raising nothing, when the
+ * frame's background needs records for empty pixels; after a corrupt
+ * input, a cleared image (raised). */
+#define ICET_MERGE_MANY_MAX 4
+IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *c,
+                                            IceTInt m,
                                             IceTEnum color_format,
                                             IceTEnum depth_format,
                                             IceTSizeType width,
@@ -251,6 +253,21 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *front,
 IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
                                                  const IceTSparseImage back,
                                                  IceTEnum buffer_pname);
+/* The same for count (2 .. ICET_MERGE_MANY_MAX) images of a piece at
+ * once: what merging them two at a time in any order and blending gives.
+ * Also the null image, raising nothing, for depth intervals (their merges
+ * blend early). */
+/* Whether that merge of images like image can be taken (what the frame
+ * knows before anything is received). */
+IceTBoolean icetLayeredMergeBlendManyFits(const IceTSparseImage image);
+/* Whether blending this frame's layered images in color_format gives
+ * records for empty pixels (a background that is not the sparse images'
+ * inactive colour): then no merge blends (blend_layered.c). */
+IceTBoolean icetLayeredBackgroundFills(IceTEnum color_format);
+IceTSparseImage icetSparseLayeredMergeBlendManyAlloc(
+                                            const IceTSparseImage *images,
+                                            IceTInt count,
+                                            IceTEnum buffer_pname);
 
 /* Layer-count overflow during merging (composite.c): cleared at the start
  * of a layered frame, read at its end. */

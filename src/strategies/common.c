@@ -435,6 +435,50 @@ static void roundFinish(IceTRoundMessages *m)
     icetCommWaitall(m->num_sends, m->sends);
 }
 
+/* A round that ends the piece's compositing with k > 2 layered parts:
+ * every part received first, then one pass merges and blends them all
+ * (icetSparseLayeredMergeBlendManyAlloc) instead of a chain of merges that
+ * write lists the next merge reads again.  The result is the same bytes
+ * (the merged order of fragments is one whatever the order of merges).
+ * The receives need k - 1 buffers at once: the chain's behind buffers are
+ * free for it here. */
+#define ICET_SI_MANY_RECEIVE_MAX (ICET_MERGE_MANY_MAX - 1)
+
+static IceTBoolean roundMergeMany(IceTCompositeChain *chain,
+                                  IceTRoundMessages *m,
+                                  IceTSparseImage own,
+                                  IceTInt k,
+                                  const IceTInt *from,
+                                  int tag)
+{
+    static const IceTEnum pnames[ICET_SI_MANY_RECEIVE_MAX] = {
+        ICET_SI_RECEIVE_BUF_A, ICET_SI_RECEIVE_BUF_B, ICET_SI_BEHIND_BUF_A
+    };
+    IceTSparseImage all[ICET_SI_MANY_RECEIVE_MAX + 1];
+    IceTSparseImage merged;
+    int next = (chain->last == 0) ? 1 : 0;
+    IceTInt step;
+
+    if (!m->layered || k < 3 || k - 1 > ICET_SI_MANY_RECEIVE_MAX
+        || k > ICET_MERGE_MANY_MAX || !blend_pieces()
+        || !icetLayeredMergeBlendManyFits(own)) {
+        return ICET_FALSE;
+    }
+    all[0] = own;
+    for (step = 1; step < k; step++) {
+        all[step] = recvImage(pnames[step - 1], own, from[step], tag,
+                              ICET_TRUE);
+    }
+    merged = icetSparseLayeredMergeBlendManyAlloc(all, k,
+                                                  chain->pnames[next]);
+    if (!icetSparseImageIsNull(merged)) {
+        chain->last = next;
+        chain->image = merged;
+    }   /* else inputs that do not match (raised): the piece stays own, as
+         * after a failed merge of the chain */
+    return ICET_TRUE;
+}
+
 void icetStrategyExchangeParts(IceTCompositeChain *chain,
                                const IceTInt *ranks,
                                IceTInt k,
@@ -506,6 +550,10 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
         sends[step] = parts[(my_index + step) % k];
     }
     if (!roundPost(&messages, own, k, sends, to, from, tag)) return;
+    if (last_stage && roundMergeMany(chain, &messages, own, k, from, tag)) {
+        roundFinish(&messages);
+        return;
+    }
 
     /* Step s brings the member s places behind in the ring.  The images in
      * front come nearest first and are added to the front of the chain;
