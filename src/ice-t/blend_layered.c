@@ -859,8 +859,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
             }
         }
         for (; j < ICET_MERGE_MANY_MAX; j++) start[j] = end[j] = NULL;
-        if (end[0] - start[0] + end[1] - start[1] <= ICET_MANY_SHORT*frag
-            && end[2] - start[2] + end[3] - start[3]
+        if ((end[0] - start[0]) + (end[1] - start[1]) <= ICET_MANY_SHORT*frag
+            && (end[2] - start[2]) + (end[3] - start[3])
                    <= ICET_MANY_SHORT*frag) {
             /* Short lists (nearly all): each pair merged into a list of
              * pointers on the stack, then the two blended from their back
