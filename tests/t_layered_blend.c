@@ -216,20 +216,26 @@ static void random_images(IceTEnum format, int colored, int one_buffer)
 }
 
 /* The documented blend of n UBYTE fragments (front first) over bg, as an
- * independent float model: back to front acc = c + (1 - a)*acc, no
- * contraction (volatile), rounded once. */
+ * independent float model: front to back, C += T*c and T *= 1 - a from
+ * C = 0, T = 1, then C += T*bg, no contraction (volatile), rounded
+ * once. */
 static void model(const IceTUByte (*frag)[4], int n, const float bg[4],
                   IceTUByte out[4])
 {
     float acc[4];
+    volatile float through = 1.0f;
     int i, c;
-    for (c = 0; c < 4; c++) acc[c] = bg[c];
-    for (i = n - 1; i >= 0; i--) {
-        const float keep = 1.0f - (float)frag[i][3]/255.0f;
+    for (c = 0; c < 4; c++) acc[c] = 0.0f;
+    for (i = 0; i < n; i++) {
         for (c = 0; c < 4; c++) {
-            volatile float t = keep*acc[c];
-            acc[c] = (float)frag[i][c]/255.0f + t;
+            volatile float t = through*((float)frag[i][c]/255.0f);
+            acc[c] = acc[c] + t;
         }
+        through = through*(1.0f - (float)frag[i][3]/255.0f);
+    }
+    for (c = 0; c < 4; c++) {
+        volatile float t = through*bg[c];
+        acc[c] = acc[c] + t;
     }
     for (c = 0; c < 4; c++) {
         volatile float v = acc[c]*255.0f;

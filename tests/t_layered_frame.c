@@ -16,9 +16,10 @@
  * Checks on the display rank: colour within 1e-5 (FLOAT) or one step
  * (UBYTE) of ref_blend_fragments in double precision; depth exactly the
  * front-most fragment's (1 where empty); and the bits equal to a float
- * model of the documented blend (fragments in the tie order, back to
- * front, acc = c + (1 - a)*acc without contraction, UBYTE widened by /255
- * and rounded once) - the same for every strategy and rank count. */
+ * model of the documented blend (fragments in the tie order, front to
+ * back, C += T*c and T *= 1 - a from C = 0, T = 1, then C += T*background,
+ * without contraction, UBYTE widened by /255 and rounded once) - the same
+ * for every strategy and rank count. */
 
 #include "harness.h"
 #include "reference.h"
@@ -303,18 +304,27 @@ static void float_model(IceTEnum format, unsigned char *cols, float *deps,
         memcpy(cols + cb*j, held, cb);
         deps[j] = hd;
     }
-    for (ch = 0; ch < 4; ch++) acc[ch] = bg[ch];
-    for (i = n - 1; i >= 0; i--) {
-        float f[4], keep;
-        if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
-            for (ch = 0; ch < 4; ch++) f[ch] = (float)cols[cb*i + ch]/255.0f;
-        } else {
-            memcpy(f, cols + cb*i, 16);
+    {
+        volatile float through = 1.0f;
+        for (ch = 0; ch < 4; ch++) acc[ch] = 0.0f;
+        for (i = 0; i < n; i++) {
+            float f[4];
+            if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
+                for (ch = 0; ch < 4; ch++) {
+                    f[ch] = (float)cols[cb*i + ch]/255.0f;
+                }
+            } else {
+                memcpy(f, cols + cb*i, 16);
+            }
+            for (ch = 0; ch < 4; ch++) {
+                volatile float t = through*f[ch];
+                acc[ch] = acc[ch] + t;
+            }
+            through = through*(1.0f - f[3]);
         }
-        keep = 1.0f - f[3];
         for (ch = 0; ch < 4; ch++) {
-            volatile float t = keep*acc[ch];
-            acc[ch] = f[ch] + t;
+            volatile float t = through*bg[ch];
+            acc[ch] = acc[ch] + t;
         }
     }
     if (ICET_IMAGE_COLOR_RGBA_UBYTE == format) {
@@ -530,8 +540,8 @@ static void run_case(const scene_case *c, unsigned char **first_bytes)
 static void known_values(void)
 {
     /* Hand-worked: 4x1, rank 0 a red fragment at .1, rank 1 two green
-     * ones at .2 and .4, alpha .5 premultiplied, RGBA_FLOAT; back to front
-     * acc = c + (1 - a)*acc gives (0.5, 0.375, 0, 0.875). */
+     * ones at .2 and .4, alpha .5 premultiplied, RGBA_FLOAT; over, front
+     * to back, gives (0.5, 0.375, 0, 0.875). */
     const int rank = th_rank();
     float color[4*4*2];
     float depth[4*2];

@@ -16,9 +16,9 @@
  *  - colour bits equal to a float model of the documented blend: the
  *    pixel's fragments in the tie order (depth with -0 == +0, then colour
  *    bytes by memcmp, then -0 before +0), cut to the front-most
- *    IceTLayerCount maximum, blended back to front from the background
- *    with acc = c + (1 - a)*acc (no contraction), UBYTE widened by /255
- *    and rounded once;
+ *    IceTLayerCount maximum, blended front to back (C = 0, T = 1; per
+ *    fragment C += T*c, T *= 1 - a; then C += T*background; no
+ *    contraction), UBYTE widened by /255 and rounded once;
  *  - colour within a stated bound of ref_blend_fragments (double):
  *    UBYTE one step (1/255); FLOAT 3*n*2^-24 + n*DENORM_MIN for n
  *    fragments (three roundings a step, each at most 2^-24 of a value
@@ -214,19 +214,24 @@ static void model_blend(IceTEnum format, const hfrag *f, int n,
 {
     volatile float acc[4];
     int i, ch;
-    for (ch = 0; ch < 4; ch++) acc[ch] = bg[ch];
-    for (i = n - 1; i >= 0; i--) {
-        float c[4], keep;
+    volatile float through = 1.0f;
+    for (ch = 0; ch < 4; ch++) acc[ch] = 0.0f;
+    for (i = 0; i < n; i++) {
+        float c[4];
         if (is_ubyte(format)) {
             for (ch = 0; ch < 4; ch++) c[ch] = (float)f[i].color[ch]/255.0f;
         } else {
             memcpy(c, f[i].color, 16);
         }
-        keep = 1.0f - c[3];
         for (ch = 0; ch < 4; ch++) {
-            volatile float t = keep*acc[ch];
-            acc[ch] = c[ch] + t;
+            volatile float t = through*c[ch];
+            acc[ch] = acc[ch] + t;
         }
+        through = through*(1.0f - c[3]);
+    }
+    for (ch = 0; ch < 4; ch++) {
+        volatile float t = through*bg[ch];
+        acc[ch] = acc[ch] + t;
     }
     for (ch = 0; ch < 4; ch++) {
         if (is_ubyte(format)) {

@@ -1,5 +1,11 @@
 /* blend_layered.c - the final blend of layered compositing: each
- * pixel's merged fragments, back to front, over the background.
+ * pixel's merged fragments over the background.
+ *
+ * A pixel is blended front to back: C = 0, T = 1, and for each fragment
+ * C += T*c, T *= 1 - a; then C += T*background.  That is the over of the
+ * fragments back to front, evaluated so that each step waits only for
+ * one multiply of T (back to front, acc = c + (1 - a)*acc waits for a
+ * multiply and an add: measured 7-9% of a whole layered frame).
  *
  * This is the only place layered colours are combined, and the core is
  * built with -ffp-contract=off (CMakeLists.txt): one code path, no fused
@@ -26,13 +32,23 @@ typedef struct {
     IceTFloat color[4];
 } IceTLayeredBackground;
 
-/* Blends the fragment at f under the running colour: per channel
- * acc = c + (1 - a)*acc.  Every layered blend goes through this, back to
- * front, so each pixel's result is the same float operations in the same
- * order whichever pass makes it.  is_float is a constant at every call. */
-#define ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a)                         \
+/* A pixel's blend: ICET_BLEND_BEGIN, then ICET_BLEND_FRAGMENT for each
+ * fragment front to back, then ICET_BLEND_FINISH with the background.
+ * r, g, b, a gather the colour, t is what the fragments so far let
+ * through.  Every layered blend goes through these, so each pixel's result
+ * is the same float operations in the same order whichever pass makes it.
+ * is_float is a constant at every call. */
+#define ICET_BLEND_BEGIN(r, g, b, a, t)                                      \
     do {                                                                     \
-        IceTFloat icet_fr_, icet_fg_, icet_fb_, icet_fa_, icet_keep_;        \
+        (r) = 0.0f;                                                          \
+        (g) = 0.0f;                                                          \
+        (b) = 0.0f;                                                          \
+        (a) = 0.0f;                                                          \
+        (t) = 1.0f;                                                          \
+    } while (0)
+#define ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a, t)                      \
+    do {                                                                     \
+        IceTFloat icet_fr_, icet_fg_, icet_fb_, icet_fa_;                    \
         if (is_float) {                                                      \
             icet_fr_ = icetLoadF32(f);                                       \
             icet_fg_ = icetLoadF32((f) + 4);                                 \
@@ -45,11 +61,18 @@ typedef struct {
             icet_fb_ = (IceTFloat)icet_u_[2]/255.0f;                         \
             icet_fa_ = (IceTFloat)icet_u_[3]/255.0f;                         \
         }                                                                    \
-        icet_keep_ = 1.0f - icet_fa_;                                        \
-        (r) = icet_fr_ + icet_keep_*(r);                                     \
-        (g) = icet_fg_ + icet_keep_*(g);                                     \
-        (b) = icet_fb_ + icet_keep_*(b);                                     \
-        (a) = icet_fa_ + icet_keep_*(a);                                     \
+        (r) += (t)*icet_fr_;                                                 \
+        (g) += (t)*icet_fg_;                                                 \
+        (b) += (t)*icet_fb_;                                                 \
+        (a) += (t)*icet_fa_;                                                 \
+        (t) *= 1.0f - icet_fa_;                                              \
+    } while (0)
+#define ICET_BLEND_FINISH(bg, r, g, b, a, t)                                 \
+    do {                                                                     \
+        (r) += (t)*(bg)[0];                                                  \
+        (g) += (t)*(bg)[1];                                                  \
+        (b) += (t)*(bg)[2];                                                  \
+        (a) += (t)*(bg)[3];                                                  \
     } while (0)
 
 ICET_ALWAYS_INLINE void icetStoreBlended(IceTByte *co,
@@ -81,20 +104,19 @@ ICET_ALWAYS_INLINE void icetBlendFragments(IceTByte *co,
                                            const IceTSizeType depth_bytes)
 {
     const IceTSizeType frag = (is_float ? 16 : 4) + depth_bytes;
-    const IceTByte *f = rec + ICET_LAYER_COUNT_BYTES + n*frag;
-    IceTFloat r = background[0], g = background[1];
-    IceTFloat b = background[2], a = background[3];
+    const IceTByte *f = rec + ICET_LAYER_COUNT_BYTES;
+    IceTFloat r, g, b, a, t;
     IceTSizeType i;
+    ICET_BLEND_BEGIN(r, g, b, a, t);
     if (n == 1) {
         /* Most pixels (a predictable branch): straight-line code. */
-        ICET_BLEND_FRAGMENT(f - frag, is_float, r, g, b, a);
-        icetStoreBlended(co, r, g, b, a, is_float);
-        return;
+        ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a, t);
+    } else {
+        for (i = 0; i < n; i++, f += frag) {
+            ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a, t);
+        }
     }
-    for (i = 0; i < n; i++) {
-        f -= frag;
-        ICET_BLEND_FRAGMENT(f, is_float, r, g, b, a);
-    }
+    ICET_BLEND_FINISH(background, r, g, b, a, t);
     icetStoreBlended(co, r, g, b, a, is_float);
 }
 
@@ -547,11 +569,10 @@ IceTSparseImage icetSparseLayeredBlend(const IceTSparseImage layered,
  * The last merge of a piece (its strategy says which one that is) can
  * blend as it merges and never write the merged lists: the output is the
  * bytes that merging and then icetSparseLayeredBlend give.  A pixel's two
- * lists are walked from their back ends, the later of the two last
- * fragments first: for lists sorted by icetFragmentBefore (a total order
- * on distinct fragments) that is the merge's order reversed, so every
- * pixel is blended with the same operations in the same order.  Its depth
- * is the merge's first fragment's.  Only when no merged count can pass
+ * lists are walked as the merge walks them (icetFragmentBefore is a total
+ * order on distinct fragments), so every pixel is blended with the same
+ * operations in the same order.  Its depth is the merge's first
+ * fragment's.  Only when no merged count can pass
  * IceTLayerCount (nothing to cut) and empty pixels stay inactive. */
 
 #define ICETS_NAME(x) x##MergeIn
@@ -584,10 +605,7 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
 {
     const IceTSizeType color_bytes = is_float ? 16 : 4;
     const IceTSizeType frag = color_bytes + depth_bytes;
-    const IceTFloat bg_r = f->blend_bg[0];
-    const IceTFloat bg_g = f->blend_bg[1];
-    const IceTFloat bg_b = f->blend_bg[2];
-    const IceTFloat bg_a = f->blend_bg[3];
+    const IceTFloat *const bg = f->blend_bg;
     const IceTByte *pf = f->pos, *pb = b->pos;
     IceTSizeType left_f = f->frags_left, left_b = b->frags_left, i;
     IceTByte *out = w->out;
@@ -604,13 +622,15 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
                                                       depth_bytes);
             const IceTByte *near = back_first ? y : x;
             const IceTByte *far = back_first ? x : y;
-            IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
+            IceTFloat r, g, bl, a, t;
             if (depth_bytes == 8) {
                 overlap |= (unsigned)(icetLoadF32(far + color_bytes)
                                       < icetLoadF32(near + color_bytes + 4));
             }
-            ICET_BLEND_FRAGMENT(far, is_float, r, g, bl, a);
-            ICET_BLEND_FRAGMENT(near, is_float, r, g, bl, a);
+            ICET_BLEND_BEGIN(r, g, bl, a, t);
+            ICET_BLEND_FRAGMENT(near, is_float, r, g, bl, a, t);
+            ICET_BLEND_FRAGMENT(far, is_float, r, g, bl, a, t);
+            ICET_BLEND_FINISH(bg, r, g, bl, a, t);
             icetStoreBlended(out, r, g, bl, a, is_float);
             out += color_bytes;
             if (with_depth) {
@@ -627,8 +647,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
             IceTSizeType nf = icetLoadLayerCount(pf);
             IceTSizeType nb = icetLoadLayerCount(pb);
             const IceTByte *sf, *sb, *ef, *eb, *near = NULL;
-            IceTFloat r = bg_r, g = bg_g, bl = bg_b, a = bg_a;
-            IceTFloat behind_front = 2.0f;  /* behind every depth */
+            IceTFloat r, g, bl, a, t;
+            IceTFloat before_back = -1.0f;  /* in front of every depth */
             if (nf > left_f) nf = left_f;   /* corrupt: clamp */
             if (nb > left_b) nb = left_b;
             left_f -= nf;
@@ -644,50 +664,49 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
             } else if (nf > 0) {
                 near = sf;
             }
-            while (ef > sf && eb > sb) {
-                const IceTByte *lf = ef - frag, *lb = eb - frag, *take;
-                if (icetFragmentBefore(lb, lf, color_bytes, depth_bytes)) {
-                    take = lf;
-                    ef = lf;
+            ICET_BLEND_BEGIN(r, g, bl, a, t);
+            while (sf < ef && sb < eb) {
+                const IceTByte *take;
+                if (icetFragmentBefore(sb, sf, color_bytes, depth_bytes)) {
+                    take = sb;
+                    sb += frag;
                 } else {
-                    take = lb;
-                    eb = lb;
+                    take = sf;
+                    sf += frag;
                 }
                 if (depth_bytes == 8) {
                     /* Intervals of the two lists, in blend order: the one
-                     * blended before lies behind this one's back. */
-                    overlap |= (unsigned)(behind_front
-                                  < icetLoadF32(take + color_bytes + 4));
-                    behind_front = icetLoadF32(take + color_bytes);
+                     * blended before ends at or in front of this front. */
+                    overlap |= (unsigned)(icetLoadF32(take + color_bytes)
+                                          < before_back);
+                    before_back = icetLoadF32(take + color_bytes + 4);
                 }
-                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a);
+                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a, t);
             }
             if (depth_bytes == 8) {
-                /* The other list's rest starts in front of the last one
-                 * blended. */
-                const IceTByte *rest = ef > sf ? ef - frag
-                                     : eb > sb ? eb - frag : NULL;
+                /* The other list's rest starts at or behind the back of
+                 * the last one blended. */
+                const IceTByte *rest = sf < ef ? sf : sb < eb ? sb : NULL;
                 if (rest != NULL) {
-                    overlap |= (unsigned)(behind_front
-                                  < icetLoadF32(rest + color_bytes + 4));
+                    overlap |= (unsigned)(icetLoadF32(rest + color_bytes)
+                                          < before_back);
                 }
             }
-            while (ef > sf) {
-                ef -= frag;
-                ICET_BLEND_FRAGMENT(ef, is_float, r, g, bl, a);
+            for (; sf < ef; sf += frag) {
+                ICET_BLEND_FRAGMENT(sf, is_float, r, g, bl, a, t);
             }
-            while (eb > sb) {
-                eb -= frag;
-                ICET_BLEND_FRAGMENT(eb, is_float, r, g, bl, a);
+            for (; sb < eb; sb += frag) {
+                ICET_BLEND_FRAGMENT(sb, is_float, r, g, bl, a, t);
             }
+            ICET_BLEND_FINISH(bg, r, g, bl, a, t);
             icetStoreBlended(out, r, g, bl, a, is_float);
             out += color_bytes;
             if (with_depth) {
                 ICET_PUT_FRONT_DEPTH(out, near, color_bytes);
                 out += 4;
             }
-            pf = sf + nf*frag;
-            pb = sb + nb*frag;
+            pf = ef;
+            pb = eb;
         }
     }
     f->pos = pf;
@@ -770,27 +789,25 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
  * k > 2) would merge two at a time, writing lists the next merge reads
  * again, and blend in the last merge.  Walking all m cursors at once, a
  * stretch where every input is in the same state at a time, blends the
- * back-most of the m last fragments first: for lists sorted by
- * icetFragmentBefore that is the reverse of the order the pairwise merges
- * give, so every pixel is blended with the same operations in the same
- * order as there, and the output is the same bytes.  Depths of one float
+ * front-most of the m first fragments first: for lists sorted by
+ * icetFragmentBefore that is the order the pairwise merges give, so every
+ * pixel is blended with the same operations in the same order as there,
+ * and the output is the same bytes.  Depths of one float
  * (intervals blend early in the merges before the last, which this walk
  * has none of). */
 
-/* Of lists x and y (fragments [start, end)), the one whose last fragment
- * lies behind the other's, or the one that has fragments left (x when
- * neither has). */
-ICET_ALWAYS_INLINE IceTInt icetManyBehind(const IceTByte *const *start,
-                                          const IceTByte *const *end,
-                                          IceTInt x,
-                                          IceTInt y,
-                                          const IceTSizeType frag,
-                                          const IceTSizeType color_bytes)
+/* Of lists x and y (fragments [start, end)), the one whose first
+ * fragment lies in front of the other's, or the one that has fragments
+ * left (x when neither has). */
+ICET_ALWAYS_INLINE IceTInt icetManyFront(const IceTByte *const *start,
+                                         const IceTByte *const *end,
+                                         IceTInt x,
+                                         IceTInt y,
+                                         const IceTSizeType color_bytes)
 {
     if (end[y] == start[y]) return x;
     if (end[x] == start[x]) return y;
-    return icetFragmentBefore(end[y] - frag, end[x] - frag, color_bytes, 4)
-         ? x : y;
+    return icetFragmentBefore(start[y], start[x], color_bytes, 4) ? y : x;
 }
 
 /* Lists x and y (fragments [start, end), each front to back) merged as
@@ -844,7 +861,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
     }
     for (p = 0; p < k; p++) {
         const IceTByte *near = NULL;
-        IceTFloat r = bg[0], g = bg[1], bl = bg[2], a = bg[3];
+        IceTFloat r, g, bl, a, t;
+        ICET_BLEND_BEGIN(r, g, bl, a, t);
         for (j = 0; j < m; j++) {
             IceTSizeType n = icetLoadLayerCount(pos[j]);
             if (n > left[j]) n = left[j];   /* corrupt: clamp */
@@ -863,9 +881,9 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
             && (end[2] - start[2]) + (end[3] - start[3])
                    <= ICET_MANY_SHORT*frag) {
             /* Short lists (nearly all): each pair merged into a list of
-             * pointers on the stack, then the two blended from their back
-             * ends, two comparisons a fragment as in the chain of merges
-             * but nothing written to memory. */
+             * pointers on the stack, then the two merged as they are
+             * blended: two comparisons a fragment, as in the chain of
+             * merges, but nothing written to memory. */
             const IceTByte *p01[ICET_MANY_SHORT], *p23[ICET_MANY_SHORT];
             IceTSizeType i01 = icetManyMergePointers(start[0], end[0],
                                                      start[1], end[1], p01,
@@ -873,46 +891,43 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
             IceTSizeType i23 = icetManyMergePointers(start[2], end[2],
                                                      start[3], end[3], p23,
                                                      frag, color_bytes);
-            while (i01 > 0 && i23 > 0) {
-                const IceTByte *x = p01[i01 - 1], *y = p23[i23 - 1], *take;
-                if (icetFragmentBefore(y, x, color_bytes, 4)) {
-                    take = x;
-                    i01--;
+            IceTSizeType x = 0, y = 0;
+            while (x < i01 && y < i23) {
+                const IceTByte *take;
+                if (icetFragmentBefore(p23[y], p01[x], color_bytes, 4)) {
+                    take = p23[y++];
                 } else {
-                    take = y;
-                    i23--;
+                    take = p01[x++];
                 }
-                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a);
+                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a, t);
             }
-            while (i01 > 0) {
-                i01--;
-                ICET_BLEND_FRAGMENT(p01[i01], is_float, r, g, bl, a);
+            for (; x < i01; x++) {
+                ICET_BLEND_FRAGMENT(p01[x], is_float, r, g, bl, a, t);
             }
-            while (i23 > 0) {
-                i23--;
-                ICET_BLEND_FRAGMENT(p23[i23], is_float, r, g, bl, a);
+            for (; y < i23; y++) {
+                ICET_BLEND_FRAGMENT(p23[y], is_float, r, g, bl, a, t);
             }
         } else {
             /* A tournament of the two pairs, fragment by fragment: the
-             * back-most remaining fragment of each pair, then of the two;
-             * taking one replays only its pair. */
-            IceTInt w01 = icetManyBehind(start, end, 0, 1, frag, color_bytes);
-            IceTInt w23 = icetManyBehind(start, end, 2, 3, frag, color_bytes);
+             * front-most remaining fragment of each pair, then of the
+             * two; taking one replays only its pair. */
+            IceTInt w01 = icetManyFront(start, end, 0, 1, color_bytes);
+            IceTInt w23 = icetManyFront(start, end, 2, 3, color_bytes);
             for (;;) {
                 const IceTInt from =
-                    icetManyBehind(start, end, w01, w23, frag, color_bytes);
-                const IceTByte *take;
-                if (end[from] == start[from]) break;   /* all blended */
-                take = end[from] - frag;
-                end[from] = take;
-                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a);
+                    icetManyFront(start, end, w01, w23, color_bytes);
+                const IceTByte *take = start[from];
+                if (take == end[from]) break;   /* all blended */
+                start[from] = take + frag;
+                ICET_BLEND_FRAGMENT(take, is_float, r, g, bl, a, t);
                 if (from < 2) {
-                    w01 = icetManyBehind(start, end, 0, 1, frag, color_bytes);
+                    w01 = icetManyFront(start, end, 0, 1, color_bytes);
                 } else {
-                    w23 = icetManyBehind(start, end, 2, 3, frag, color_bytes);
+                    w23 = icetManyFront(start, end, 2, 3, color_bytes);
                 }
             }
         }
+        ICET_BLEND_FINISH(bg, r, g, bl, a, t);
         icetStoreBlended(out, r, g, bl, a, is_float);
         out += color_bytes;
         if (with_depth) {

@@ -138,8 +138,7 @@ void icetReadBackground(IceTEnum sparse_color,
     }
 }
 
-/* Layered: every pixel's fragments blended back to front over the true
- * background (so there is nothing to correct afterwards); the image's
+/* Layered: every pixel's fragments blended over the true background (so there is nothing to correct afterwards); the image's
  * depth, if it has one, gets the front-most fragment's. */
 static void icetDecompressLayered(const IceTSparseImage compressed_image,
                                   IceTSizeType offset,

@@ -38,7 +38,7 @@
  *                         or 0.  The body then steps by that size while
  *                         ICETD_RECORD_BYTES agrees, so a record's place
  *                         does not wait for the previous record's count.
- * A layered decoder (fragments blended back to front into a flat image)
+ * A layered decoder (fragments blended into a flat image)
  * sets ICETD_DEPTH_BYTES 0, defines ICETD_RECORD_BYTES (count + n *
  * fragment bytes), a ICETD_PUT_COLOR that blends the record's fragments
  * over `background` and a ICETD_PUT_DEPTH giving the front-most depth.

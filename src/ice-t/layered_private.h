@@ -202,8 +202,7 @@ IceTBoolean icetSparseLayeredRunsValid(const IceTByte *runs,
                                        IceTSizeType fragment_bytes);
 
 /* Layered decoding (blend_layered.c, compiled without FP
- * contraction): blends each pixel's fragments back to front over the true
- * background into color_out; depth_out (may be NULL) gets the front-most
+ * contraction): blends each pixel's fragments over the true background into color_out; depth_out (may be NULL) gets the front-most
  * depth, 1 for empty pixels.  Returns the pixels decoded. */
 IceTSizeType icetDecodeLayered(IceTEnum color_format,
                                IceTEnum depth_format,

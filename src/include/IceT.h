@@ -558,7 +558,7 @@ ICET_EXPORT IceTImage icetCompositeImage(const IceTVoid *color_buffer,
  * element p*num_layers + l of both buffers, active fragments (alpha != 0)
  * first and front to back.  num_layers may differ per rank; 0 with NULL
  * buffers contributes nothing.  The display rank gets every fragment
- * blended back to front over background_color. */
+ * composited with over, front-most on top, over background_color. */
 ICET_EXPORT IceTImage icetCompositeLayeredImage(
                                         const IceTVoid *color_buffer,
                                         const IceTVoid *depth_buffer,

@@ -100,8 +100,8 @@ void icetChainAddFront(IceTCompositeChain *chain, IceTSparseImage front);
 void icetChainAddBack(IceTCompositeChain *chain, IceTSparseImage back);
 
 /* Layered pieces blended as they are made.  A piece is blended (its
- * fragments, back to front) once all of its fragments are on its rank,
- * which happens at its last merge.  When the caller of a single-image
+ * fragments composited, front-most on top) once all of its fragments are
+ * on its rank, which happens at its last merge.  When the caller of a single-image
  * strategy will blend the pieces anyway before using them
  * (icetSingleImageCollect), icetStrategySetBlendPieces(ICET_TRUE) lets
  * that last merge blend in the same pass (icetSparseLayeredMergeBlendAlloc,
