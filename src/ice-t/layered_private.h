@@ -74,7 +74,15 @@ static inline IceTBoolean icetLayeredRunCountsValid(const IceTByte *rec,
 {
     IceTInt64 i, sum = 0;
     if (active == 0) return ICET_TRUE;
-    if (frags % active == 0) {
+    if (frags == active) {
+        /* One fragment each (1-layer images): no division. */
+        const IceTInt64 stride = ICET_LAYER_COUNT_BYTES + unit;
+        int differ = 0;
+        for (i = 0; i < active; i++) {
+            differ |= icetLoadLayerCount(rec + i*stride) != 1;
+        }
+        if (!differ) return ICET_TRUE;
+    } else if (frags % active == 0) {
         const IceTInt64 each = frags/active;
         const IceTInt64 stride = ICET_LAYER_COUNT_BYTES + each*unit;
         int differ = 0;
