@@ -136,14 +136,16 @@ static void check_merge_blend(IceTSparseImage a, IceTSparseImage b,
     IceTImage want = su_image(W, H), got = su_image(W, H);
     IceTSparseImage fused;
     int order;
-    fused = icetSparseLayeredMergeBlendAlloc(a, b, ICET_STRATEGY_BUFFER_5);
+    fused = icetSparseLayeredMergeBlendAlloc(a, b, ICET_STRATEGY_BUFFER_5,
+                                             ICET_TRUE, ICET_TRUE);
     TH_CHECK(icetSparseImageIsNull(fused),
              "%s: blended although merges test for overflow", what);
     icetLayeredSetOverflowCheck(ICET_FALSE);
     icetDecompressImage(merged, want);
     for (order = 0; order < 2; order++) {
         fused = icetSparseLayeredMergeBlendAlloc(order ? b : a, order ? a : b,
-                                                 ICET_STRATEGY_BUFFER_5);
+                                                 ICET_STRATEGY_BUFFER_5,
+                                                 ICET_TRUE, ICET_TRUE);
         TH_CHECK_NO_ICET_ERROR();
         if (colored) {
             TH_CHECK(icetSparseImageIsNull(fused), "%s: blended although"

@@ -777,6 +777,8 @@ icetCompressedCompressedCompositeClassic(const IceTSparseImage front_buffer,
 static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
                                           const IceTSparseImage back_buffer,
                                           const char *who,
+                                          IceTBoolean check_front,
+                                          IceTBoolean check_back,
                                           IceTSparseCursor *front,
                                           IceTSparseCursor *back,
                                           IceTEnum *color_format_out,
@@ -829,13 +831,14 @@ static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
     CursorInitLayered(back, icetSparseImageRunsConst(back_buffer),
                       (const IceTByte *)bh
                           + bh[ICET_IMAGE_ACTUAL_BUFFER_SIZE_INDEX], n, frag);
-    /* Each run's counts are checked as the merge loads it: an input may
-     * come straight from another rank (icetSparseImageUnpackageForMerge),
-     * and the check of a run just before it is merged reads bytes that
-     * stay in cache for the merge, where a walk of the whole image first
-     * would read it all twice. */
-    front->check_runs = 1;
-    back->check_runs = 1;
+    /* An input that came straight from another rank
+     * (icetSparseImageUnpackageForMerge) has each run's counts checked as
+     * the merge loads it: the check of a run just before it is merged
+     * reads bytes that stay in cache for the merge, where a walk of the
+     * whole image first would read it all twice.  What this rank wrote is
+     * not checked again. */
+    front->check_runs = check_front ? 1 : 0;
+    back->check_runs = check_back ? 1 : 0;
     *color_format_out = color_format;
     *depth_format_out = depth_format;
     *width_out = width;
@@ -847,7 +850,9 @@ static IceTBoolean icetLayeredMergeInputs(const IceTSparseImage front_buffer,
 static void icetCompositeLayered(const IceTSparseImage front_buffer,
                                  const IceTSparseImage back_buffer,
                                  IceTSparseImage dest_buffer,
-                                 const char *who)
+                                 const char *who,
+                                 IceTBoolean check_front,
+                                 IceTBoolean check_back)
 {
     IceTEnum color_format, depth_format;
     IceTSizeType width, height, n;
@@ -856,7 +861,8 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
     IceTBoolean cut_before;
 
     if (!icetSparseLayeredImageUsable(dest_buffer, who)
-        || !icetLayeredMergeInputs(front_buffer, back_buffer, who, &front,
+        || !icetLayeredMergeInputs(front_buffer, back_buffer, who,
+                                   check_front, check_back, &front,
                                    &back, &color_format, &depth_format,
                                    &width, &height)) {
         return;
@@ -903,7 +909,9 @@ static void icetCompositeLayered(const IceTSparseImage front_buffer,
 
 IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
                                                  const IceTSparseImage back,
-                                                 IceTEnum buffer_pname)
+                                                 IceTEnum buffer_pname,
+                                                 IceTBoolean check_front,
+                                                 IceTBoolean check_back)
 {
     static const char who[] = "icetSparseLayeredMergeBlendAlloc";
     IceTEnum color_format, depth_format;
@@ -912,9 +920,9 @@ IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
     /* A pixel that could overflow keeps its front-most fragments: that
      * cut needs the merged list. */
     if (icetLayeredCheckOverflow()) return icetSparseImageNull();
-    if (!icetLayeredMergeInputs(front, back, who, &c[0], &c[1],
-                                &color_format, &depth_format, &width,
-                                &height)) {
+    if (!icetLayeredMergeInputs(front, back, who, check_front, check_back,
+                                &c[0], &c[1], &color_format, &depth_format,
+                                &width, &height)) {
         return icetSparseImageNull();
     }
     return icetSparseLayeredMergeBlend(c, 2, color_format, depth_format,
@@ -937,7 +945,8 @@ IceTBoolean icetLayeredMergeBlendManyFits(const IceTSparseImage image)
 IceTSparseImage
 icetSparseLayeredMergeBlendManyAlloc(const IceTSparseImage *images,
                                      IceTInt count,
-                                     IceTEnum buffer_pname)
+                                     IceTEnum buffer_pname,
+                                     IceTBoolean check_first)
 {
     static const char who[] = "icetSparseLayeredMergeBlendManyAlloc";
     IceTEnum color_format, depth_format;
@@ -952,9 +961,9 @@ icetSparseLayeredMergeBlendManyAlloc(const IceTSparseImage *images,
     if (icetLayeredCheckOverflow()) return icetSparseImageNull();
     for (i = 1; i < count; i++) {
         /* Each against the first (which is set up again each time). */
-        if (!icetLayeredMergeInputs(images[0], images[i], who, &c[0], &c[i],
-                                    &color_format, &depth_format, &width,
-                                    &height)) {
+        if (!icetLayeredMergeInputs(images[0], images[i], who, check_first,
+                                    ICET_TRUE, &c[0], &c[i], &color_format,
+                                    &depth_format, &width, &height)) {
             return icetSparseImageNull();
         }
     }
@@ -965,10 +974,13 @@ icetSparseLayeredMergeBlendManyAlloc(const IceTSparseImage *images,
                                        width, height, buffer_pname, who);
 }
 
-IceTSparseImage
-icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
-                                       const IceTSparseImage back_image,
-                                       IceTEnum dest_buffer_pname)
+/* icetCompressedCompressedCompositeAlloc, layered inputs checked run by
+ * run as the flags say. */
+static IceTSparseImage icetCompositeAlloc(const IceTSparseImage front_image,
+                                          const IceTSparseImage back_image,
+                                          IceTEnum dest_buffer_pname,
+                                          IceTBoolean check_front,
+                                          IceTBoolean check_back)
 {
     static const char who[] = "icetCompressedCompressedCompositeAlloc";
     IceTInt64 bytes;
@@ -1008,8 +1020,34 @@ icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
     if (header == NULL) return dest;
     header[ICET_IMAGE_COLOR_FORMAT_INDEX] = fh[ICET_IMAGE_COLOR_FORMAT_INDEX];
     header[ICET_IMAGE_DEPTH_FORMAT_INDEX] = fh[ICET_IMAGE_DEPTH_FORMAT_INDEX];
-    icetCompressedCompressedComposite(front_image, back_image, dest);
+    if (icetSparseImageIsLayered(front_image)
+        || icetSparseImageIsLayered(back_image)) {
+        /* dest is a fresh buffer: it cannot be either input. */
+        icetCompositeLayered(front_image, back_image, dest, who, check_front,
+                             check_back);
+    } else {
+        icetCompressedCompressedComposite(front_image, back_image, dest);
+    }
     return dest;
+}
+
+IceTSparseImage
+icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
+                                       const IceTSparseImage back_image,
+                                       IceTEnum dest_buffer_pname)
+{
+    return icetCompositeAlloc(front_image, back_image, dest_buffer_pname,
+                              ICET_TRUE, ICET_TRUE);
+}
+
+IceTSparseImage icetSparseLayeredMergeAlloc(const IceTSparseImage front,
+                                            const IceTSparseImage back,
+                                            IceTEnum buffer_pname,
+                                            IceTBoolean check_front,
+                                            IceTBoolean check_back)
+{
+    return icetCompositeAlloc(front, back, buffer_pname, check_front,
+                              check_back);
 }
 
 void
@@ -1027,7 +1065,8 @@ icetCompressedCompressedComposite(const IceTSparseImage front_buffer,
                            who);
             return;
         }
-        icetCompositeLayered(front_buffer, back_buffer, dest_buffer, who);
+        icetCompositeLayered(front_buffer, back_buffer, dest_buffer, who,
+                             ICET_TRUE, ICET_TRUE);
         return;
     }
     icetCompressedCompressedCompositeClassic(front_buffer, back_buffer,

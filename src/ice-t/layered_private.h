@@ -259,22 +259,35 @@ IceTSparseImage icetSparseLayeredMergeBlend(IceTSparseCursor *c,
  * background fills empty pixels): the caller then merges as usual. */
 IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
                                                  const IceTSparseImage back,
-                                                 IceTEnum buffer_pname);
-/* The same for count (2 .. ICET_MERGE_MANY_MAX) images of a piece at
- * once: what merging them two at a time in any order and blending gives.
- * Also the null image, raising nothing, for depth intervals (their merges
- * blend early). */
-/* Whether that merge of images like image can be taken (what the frame
- * knows before anything is received). */
+                                                 IceTEnum buffer_pname,
+                                                 IceTBoolean check_front,
+                                                 IceTBoolean check_back);
+/* icetCompressedCompressedCompositeAlloc of layered images, whose runs
+ * are checked as the merge loads them only where the flags say (an image
+ * unpackaged for a merge: icetSparseImageUnpackageForMerge); the public
+ * call checks both.  The same flags above. */
+IceTSparseImage icetSparseLayeredMergeAlloc(const IceTSparseImage front,
+                                            const IceTSparseImage back,
+                                            IceTEnum buffer_pname,
+                                            IceTBoolean check_front,
+                                            IceTBoolean check_back);
+/* Whether icetSparseLayeredMergeBlendManyAlloc can be taken for images
+ * like image (what the frame knows before anything is received). */
 IceTBoolean icetLayeredMergeBlendManyFits(const IceTSparseImage image);
 /* Whether blending this frame's layered images in color_format gives
  * records for empty pixels (a background that is not the sparse images'
  * inactive colour): then no merge blends (blend_layered.c). */
 IceTBoolean icetLayeredBackgroundFills(IceTEnum color_format);
+/* icetSparseLayeredMergeBlendAlloc for count (2 .. ICET_MERGE_MANY_MAX)
+ * images of a piece at once: what merging them two at a time in any order
+ * and blending gives.  Also the null image, raising nothing, for depth
+ * intervals (their merges blend early).  Every image but the first is
+ * checked run by run as it is loaded; the first as check_first says. */
 IceTSparseImage icetSparseLayeredMergeBlendManyAlloc(
                                             const IceTSparseImage *images,
                                             IceTInt count,
-                                            IceTEnum buffer_pname);
+                                            IceTEnum buffer_pname,
+                                            IceTBoolean check_first);
 
 /* Layer-count overflow during merging (composite.c): cleared at the start
  * of a layered frame, read at its end. */

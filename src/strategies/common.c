@@ -35,6 +35,7 @@ void icetChainInit(IceTCompositeChain *chain,
     chain->blend_next = ICET_FALSE;
     chain->cut_parts = NULL;
     chain->cut_offsets = NULL;
+    chain->unchecked = ICET_FALSE;
 }
 
 void icetChainInitCut(IceTCompositeChain *chain,
@@ -87,11 +88,19 @@ void icetChainLastStage(IceTCompositeChain *chain)
     chain->last_stage = ICET_TRUE;
 }
 
+/* Composites `added` in front of or behind chain->image.  A layered image
+ * is checked run by run as the merge loads it where nothing checked it:
+ * added with check_added, the chain's image if marked unchecked. */
 static void chainComposite(IceTCompositeChain *chain,
-                           IceTSparseImage front,
-                           IceTSparseImage back)
+                           IceTSparseImage added,
+                           IceTBoolean in_front,
+                           IceTBoolean check_added)
 {
     int next = (chain->last == 0) ? 1 : 0;
+    const IceTSparseImage front = in_front ? added : chain->image;
+    const IceTSparseImage back = in_front ? chain->image : added;
+    const IceTBoolean check_front = in_front ? check_added : chain->unchecked;
+    const IceTBoolean check_back = in_front ? chain->unchecked : check_added;
     IceTSparseImage dest;
     if (chain->blend_next) {
         chain->blend_next = ICET_FALSE;
@@ -99,20 +108,23 @@ static void chainComposite(IceTCompositeChain *chain,
             && icetSparseImageIsLayered(back)) {
             /* Null when this frame cannot: then merged as usual. */
             dest = icetSparseLayeredMergeBlendAlloc(front, back,
-                                                    chain->pnames[next]);
+                                                    chain->pnames[next],
+                                                    check_front, check_back);
             if (!icetSparseImageIsNull(dest)) {
                 chain->last = next;
                 chain->image = dest;
+                chain->unchecked = ICET_FALSE;
                 return;
             }
         }
     }
     if (icetSparseImageIsLayered(front) || icetSparseImageIsLayered(back)) {
-        dest = icetCompressedCompressedCompositeAlloc(front, back,
-                                                      chain->pnames[next]);
+        dest = icetSparseLayeredMergeAlloc(front, back, chain->pnames[next],
+                                           check_front, check_back);
         if (icetSparseImageIsNull(dest)) return;
         chain->last = next;
         chain->image = dest;
+        chain->unchecked = ICET_FALSE;
         return;
     }
     dest = icetGetStateBufferSparseImage(
@@ -125,14 +137,18 @@ static void chainComposite(IceTCompositeChain *chain,
     chain->image = dest;
 }
 
+/* Images added by the strategies come from their receives, which checked
+ * them (icetStrategyRecvImage), or from this rank: checking them again
+ * would only cost.  icetStrategyExchangeParts adds what it received for
+ * merges with the check. */
 void icetChainAddFront(IceTCompositeChain *chain, IceTSparseImage front)
 {
-    chainComposite(chain, front, chain->image);
+    chainComposite(chain, front, ICET_TRUE, ICET_FALSE);
 }
 
 void icetChainAddBack(IceTCompositeChain *chain, IceTSparseImage back)
 {
-    chainComposite(chain, chain->image, back);
+    chainComposite(chain, back, ICET_FALSE, ICET_FALSE);
 }
 
 /* ---- Moving images ---------------------------------------------------- */
@@ -470,7 +486,8 @@ static IceTBoolean roundMergeMany(IceTCompositeChain *chain,
                               ICET_TRUE);
     }
     merged = icetSparseLayeredMergeBlendManyAlloc(all, k,
-                                                  chain->pnames[next]);
+                                                  chain->pnames[next],
+                                                  chain->unchecked);
     if (!icetSparseImageIsNull(merged)) {
         chain->last = next;
         chain->image = merged;
@@ -546,6 +563,7 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
     own = parts[my_index];
     *offset = offsets[my_index];
     chain->image = own;
+    chain->unchecked = ICET_FALSE;
     for (step = 1; step < k; step++) {
         sends[step] = parts[(my_index + step) % k];
     }
@@ -570,18 +588,19 @@ void icetStrategyExchangeParts(IceTCompositeChain *chain,
             if (last_stage && step == k - 1 && !have_behind) {
                 icetChainBlendNext(chain);
             }
-            icetChainAddFront(chain, received);
+            chainComposite(chain, received, ICET_TRUE, messages.layered);
         } else if (!have_behind) {
             icetChainInit(&behind, ICET_SI_BEHIND_BUF_A,
                           ICET_SI_BEHIND_BUF_B, received);
+            behind.unchecked = messages.layered;
             have_behind = ICET_TRUE;
         } else {
-            icetChainAddFront(&behind, received);
+            chainComposite(&behind, received, ICET_TRUE, messages.layered);
         }
     }
     if (have_behind) {
         if (last_stage) icetChainBlendNext(chain);
-        icetChainAddBack(chain, behind.image);
+        chainComposite(chain, behind.image, ICET_FALSE, behind.unchecked);
     }
     roundFinish(&messages);
 }

@@ -76,6 +76,8 @@ typedef struct {
     IceTBoolean blend_next; /* see icetChainBlendNext */
     IceTSparseImage *cut_parts;   /* see icetChainInitCut */
     IceTSizeType *cut_offsets;
+    IceTBoolean unchecked;  /* image is a layered image received for a
+                               merge, whose runs nothing checked yet */
 } IceTCompositeChain;
 
 /* start must not live in pa or pb (the input, a part, a received image). */

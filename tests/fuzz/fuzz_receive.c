@@ -103,7 +103,8 @@ static void walk_all(IceTSparseImage image)
         }
         icetLayeredSetOverflowCheck(ICET_FALSE);
         icetSparseLayeredMergeBlendAlloc(image, image,
-                                         ICET_STRATEGY_BUFFER_7);
+                                         ICET_STRATEGY_BUFFER_7, ICET_TRUE,
+                                         ICET_TRUE);
         icetCompressedCompressedCompositeAlloc(image, image,
                                                ICET_STRATEGY_BUFFER_8);
         icetLayeredSetOverflowCheck(ICET_TRUE);
@@ -130,7 +131,8 @@ static void merge_only(IceTSparseImage image)
         icetSparseLayeredBlend(merged, ICET_STRATEGY_BUFFER_6);
     }
     icetLayeredSetOverflowCheck(ICET_FALSE);
-    icetSparseLayeredMergeBlendAlloc(image, image, ICET_STRATEGY_BUFFER_7);
+    icetSparseLayeredMergeBlendAlloc(image, image, ICET_STRATEGY_BUFFER_7,
+                                     ICET_TRUE, ICET_TRUE);
     icetLayeredSetOverflowCheck(ICET_TRUE);
     icetGetError();
 }
