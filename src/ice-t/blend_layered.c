@@ -997,26 +997,19 @@ ICET_ALWAYS_INLINE IceTByte *icetMergeBlendManyWalk(IceTSparseCursor *c,
     return WriterEndBlendOut(w);
 }
 
-static IceTByte *icetMergeBlendManyUByte(IceTSparseCursor *c, IceTInt m,
-                                         IceTSizeType n, IceTByte *out)
-{
-    return icetMergeBlendManyWalk(c, m, n, out, 0, 0);
-}
-static IceTByte *icetMergeBlendManyUByteDepth(IceTSparseCursor *c, IceTInt m,
-                                              IceTSizeType n, IceTByte *out)
-{
-    return icetMergeBlendManyWalk(c, m, n, out, 0, 1);
-}
-static IceTByte *icetMergeBlendManyFloat(IceTSparseCursor *c, IceTInt m,
-                                         IceTSizeType n, IceTByte *out)
-{
-    return icetMergeBlendManyWalk(c, m, n, out, 1, 0);
-}
-static IceTByte *icetMergeBlendManyFloatDepth(IceTSparseCursor *c, IceTInt m,
-                                              IceTSizeType n, IceTByte *out)
-{
-    return icetMergeBlendManyWalk(c, m, n, out, 1, 1);
-}
+/* The walk for each colour format, with and without the output depth. */
+#define ICET_MERGE_BLEND_MANY_(name, is_float, with_depth)                   \
+    static IceTByte *name(IceTSparseCursor *c, IceTInt m, IceTSizeType n,    \
+                          IceTByte *out)                                     \
+    {                                                                        \
+        return icetMergeBlendManyWalk(c, m, n, out, (is_float),              \
+                                      (with_depth));                         \
+    }
+ICET_MERGE_BLEND_MANY_(icetMergeBlendManyUByte, 0, 0)
+ICET_MERGE_BLEND_MANY_(icetMergeBlendManyUByteDepth, 0, 1)
+ICET_MERGE_BLEND_MANY_(icetMergeBlendManyFloat, 1, 0)
+ICET_MERGE_BLEND_MANY_(icetMergeBlendManyFloatDepth, 1, 1)
+#undef ICET_MERGE_BLEND_MANY_
 
 #undef ICET_PUT_FRONT_DEPTH
 

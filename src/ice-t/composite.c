@@ -931,15 +931,15 @@ IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
 
 IceTBoolean icetLayeredMergeBlendManyFits(const IceTSparseImage image)
 {
-    IceTEnum color_format;
+    IceTEnum colors;
     if (!icetSparseImageIsLayered(image) || icetLayeredCheckOverflow()
         || icetSparseImageGetDepthFormat(image) != ICET_IMAGE_DEPTH_FLOAT) {
         return ICET_FALSE;
     }
-    color_format = icetSparseImageGetColorFormat(image);
-    return (color_format == ICET_IMAGE_COLOR_RGBA_UBYTE
-            || color_format == ICET_IMAGE_COLOR_RGBA_FLOAT)
-        && !icetLayeredBackgroundFills(color_format);
+    colors = icetSparseImageGetColorFormat(image);
+    return (colors == ICET_IMAGE_COLOR_RGBA_UBYTE
+            || colors == ICET_IMAGE_COLOR_RGBA_FLOAT)
+        && !icetLayeredBackgroundFills(colors);
 }
 
 IceTSparseImage
