@@ -836,6 +836,16 @@ ICET_ALWAYS_INLINE IceTSizeType icetManyMergePointers(const IceTByte *xs,
     return n;
 }
 
+/* Puts q[i] and q[j] (i < j) in order: the one in front at i. */
+#define ICET_MANY_ORDER_(q, i, j, color_bytes)                               \
+    do {                                                                     \
+        const IceTByte *icet_x_ = (q)[i], *icet_y_ = (q)[j];                 \
+        const int icet_swap_ =                                               \
+            icetFragmentBefore(icet_y_, icet_x_, (color_bytes), 4);          \
+        (q)[i] = icet_swap_ ? icet_y_ : icet_x_;                             \
+        (q)[j] = icet_swap_ ? icet_x_ : icet_y_;                             \
+    } while (0)
+
 /* The next k pixels of the m (3 or 4) cursors in `on` (all active
  * there). */
 ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
@@ -855,9 +865,57 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
     IceTSizeType p;
     IceTInt j;
 
+    int single = 1;
+
     for (j = 0; j < m; j++) {
         pos[j] = on[j]->pos;
         left[j] = on[j]->frags_left;
+        single &= left[j] == on[j]->active_left;
+    }
+    if (single) {
+        /* One fragment a pixel in every input (1-layer images): no count
+         * is read, and the m fragments are put in order by a sorting
+         * network of selects (no branch on the data), the order the
+         * merges give. */
+        const IceTSizeType rec = ICET_LAYER_COUNT_BYTES + frag;
+        for (p = 0; p < k; p++) {
+            const IceTByte *q[ICET_MERGE_MANY_MAX];
+            IceTFloat r, g, bl, a, t;
+            for (j = 0; j < m; j++) {
+                q[j] = pos[j] + ICET_LAYER_COUNT_BYTES;
+                pos[j] += rec;
+            }
+            if (m == 4) {
+                ICET_MANY_ORDER_(q, 0, 1, color_bytes);
+                ICET_MANY_ORDER_(q, 2, 3, color_bytes);
+                ICET_MANY_ORDER_(q, 0, 2, color_bytes);
+                ICET_MANY_ORDER_(q, 1, 3, color_bytes);
+                ICET_MANY_ORDER_(q, 1, 2, color_bytes);
+            } else {
+                ICET_MANY_ORDER_(q, 0, 1, color_bytes);
+                ICET_MANY_ORDER_(q, 1, 2, color_bytes);
+                ICET_MANY_ORDER_(q, 0, 1, color_bytes);
+            }
+            ICET_BLEND_BEGIN(r, g, bl, a, t);
+            for (j = 0; j < m; j++) {
+                ICET_BLEND_FRAGMENT(q[j], is_float, r, g, bl, a, t);
+            }
+            ICET_BLEND_FINISH(bg, r, g, bl, a, t);
+            icetStoreBlended(out, r, g, bl, a, is_float);
+            out += color_bytes;
+            if (with_depth) {
+                ICET_PUT_FRONT_DEPTH(out, q[0], color_bytes);
+                out += 4;
+            }
+        }
+        for (j = 0; j < m; j++) {
+            on[j]->pos = pos[j];
+            on[j]->frags_left -= k;
+            on[j]->active_left -= k;
+        }
+        w->out = out;
+        w->active += (IceTUInt)k;
+        return;
     }
     for (p = 0; p < k; p++) {
         const IceTByte *near = NULL;
@@ -1010,6 +1068,7 @@ ICET_MERGE_BLEND_MANY_(icetMergeBlendManyUByteDepth, 0, 1)
 ICET_MERGE_BLEND_MANY_(icetMergeBlendManyFloat, 1, 0)
 ICET_MERGE_BLEND_MANY_(icetMergeBlendManyFloatDepth, 1, 1)
 #undef ICET_MERGE_BLEND_MANY_
+#undef ICET_MANY_ORDER_
 
 #undef ICET_PUT_FRONT_DEPTH
 
