@@ -302,6 +302,26 @@ static const IceTFloat icet_far_depth = 1.0f;
         else memcpy((out), &icet_far_depth, 4);                              \
     } while (0)
 
+/* Writes the classic record of a blended pixel at out: its colour, then
+ * (with_depth) the depth of front, its front-most fragment (NULL: none).
+ * Returns the end of the record. */
+ICET_ALWAYS_INLINE IceTByte *icetPutBlendedRecord(IceTByte *out,
+                                                  IceTFloat r, IceTFloat g,
+                                                  IceTFloat b, IceTFloat a,
+                                                  const IceTByte *front,
+                                                  const int is_float,
+                                                  const int with_depth)
+{
+    const IceTSizeType color_bytes = is_float ? 16 : 4;
+    icetStoreBlended(out, r, g, b, a, is_float);
+    out += color_bytes;
+    if (with_depth) {
+        ICET_PUT_FRONT_DEPTH(out, front, color_bytes);
+        out += 4;
+    }
+    return out;
+}
+
 /* Blends the next k (<= c->active_left) records at cursor c into classic
  * records from out on: the colour, then (with_depth) the front-most depth.
  * Moves c->pos, c->frags_left and c->active_left past them and returns the
@@ -631,12 +651,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
             ICET_BLEND_FRAGMENT(near, is_float, r, g, bl, a, t);
             ICET_BLEND_FRAGMENT(far, is_float, r, g, bl, a, t);
             ICET_BLEND_FINISH(bg, r, g, bl, a, t);
-            icetStoreBlended(out, r, g, bl, a, is_float);
-            out += color_bytes;
-            if (with_depth) {
-                memcpy(out, near + color_bytes, 4);
-                out += 4;
-            }
+            out = icetPutBlendedRecord(out, r, g, bl, a, near, is_float,
+                                       with_depth);
             pf += rec;
             pb += rec;
         }
@@ -699,12 +715,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendStretch(IceTSparseCursor *f,
                 ICET_BLEND_FRAGMENT(sb, is_float, r, g, bl, a, t);
             }
             ICET_BLEND_FINISH(bg, r, g, bl, a, t);
-            icetStoreBlended(out, r, g, bl, a, is_float);
-            out += color_bytes;
-            if (with_depth) {
-                ICET_PUT_FRONT_DEPTH(out, near, color_bytes);
-                out += 4;
-            }
+            out = icetPutBlendedRecord(out, r, g, bl, a, near, is_float,
+                                       with_depth);
             pf = ef;
             pb = eb;
         }
@@ -901,12 +913,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
                 ICET_BLEND_FRAGMENT(q[j], is_float, r, g, bl, a, t);
             }
             ICET_BLEND_FINISH(bg, r, g, bl, a, t);
-            icetStoreBlended(out, r, g, bl, a, is_float);
-            out += color_bytes;
-            if (with_depth) {
-                ICET_PUT_FRONT_DEPTH(out, q[0], color_bytes);
-                out += 4;
-            }
+            out = icetPutBlendedRecord(out, r, g, bl, a, q[0], is_float,
+                                       with_depth);
         }
         for (j = 0; j < m; j++) {
             on[j]->pos = pos[j];
@@ -986,12 +994,8 @@ ICET_ALWAYS_INLINE void icetMergeBlendManyStretch(IceTSparseCursor *const *on,
             }
         }
         ICET_BLEND_FINISH(bg, r, g, bl, a, t);
-        icetStoreBlended(out, r, g, bl, a, is_float);
-        out += color_bytes;
-        if (with_depth) {
-            ICET_PUT_FRONT_DEPTH(out, near, color_bytes);
-            out += 4;
-        }
+        out = icetPutBlendedRecord(out, r, g, bl, a, near, is_float,
+                                   with_depth);
     }
     for (j = 0; j < m; j++) {
         on[j]->pos = pos[j];

@@ -974,13 +974,11 @@ icetSparseLayeredMergeBlendManyAlloc(const IceTSparseImage *images,
                                        width, height, buffer_pname, who);
 }
 
-/* icetCompressedCompressedCompositeAlloc, layered inputs checked run by
- * run as the flags say. */
-static IceTSparseImage icetCompositeAlloc(const IceTSparseImage front_image,
-                                          const IceTSparseImage back_image,
-                                          IceTEnum dest_buffer_pname,
-                                          IceTBoolean check_front,
-                                          IceTBoolean check_back)
+IceTSparseImage icetSparseLayeredMergeAlloc(const IceTSparseImage front_image,
+                                            const IceTSparseImage back_image,
+                                            IceTEnum dest_buffer_pname,
+                                            IceTBoolean check_front,
+                                            IceTBoolean check_back)
 {
     static const char who[] = "icetCompressedCompressedCompositeAlloc";
     IceTInt64 bytes;
@@ -1036,18 +1034,9 @@ icetCompressedCompressedCompositeAlloc(const IceTSparseImage front_image,
                                        const IceTSparseImage back_image,
                                        IceTEnum dest_buffer_pname)
 {
-    return icetCompositeAlloc(front_image, back_image, dest_buffer_pname,
-                              ICET_TRUE, ICET_TRUE);
-}
-
-IceTSparseImage icetSparseLayeredMergeAlloc(const IceTSparseImage front,
-                                            const IceTSparseImage back,
-                                            IceTEnum buffer_pname,
-                                            IceTBoolean check_front,
-                                            IceTBoolean check_back)
-{
-    return icetCompositeAlloc(front, back, buffer_pname, check_front,
-                              check_back);
+    return icetSparseLayeredMergeAlloc(front_image, back_image,
+                                       dest_buffer_pname, ICET_TRUE,
+                                       ICET_TRUE);
 }
 
 void

@@ -72,21 +72,15 @@ static inline IceTBoolean icetLayeredRunCountsValid(const IceTByte *rec,
                                                     IceTInt64 frags,
                                                     IceTSizeType unit)
 {
-    IceTInt64 i, sum = 0;
+    IceTInt64 i, sum = 0, each = 0;
     if (active == 0) return ICET_TRUE;
-    if (frags == active) {
-        /* One fragment each (1-layer images): no division. */
-        const IceTInt64 stride = ICET_LAYER_COUNT_BYTES + unit;
-        int differ = 0;
-        for (i = 0; i < active; i++) {
-            differ |= icetLoadLayerCount(rec + i*stride) != 1;
-        }
-        if (!differ) return ICET_TRUE;
-    } else if (frags % active == 0) {
-        const IceTInt64 each = frags/active;
+    /* One fragment each (1-layer images) needs no division. */
+    if (frags == active) each = 1;
+    else if (frags % active == 0) each = frags/active;
+    if (each > 0) {
         const IceTInt64 stride = ICET_LAYER_COUNT_BYTES + each*unit;
         int differ = 0;
-        if (each < 1 || each > ICET_LAYER_COUNT_MAX) return ICET_FALSE;
+        if (each > ICET_LAYER_COUNT_MAX) return ICET_FALSE;
         for (i = 0; i < active; i++) {
             differ |= icetLoadLayerCount(rec + i*stride) != each;
         }
@@ -262,10 +256,11 @@ IceTSparseImage icetSparseLayeredMergeBlendAlloc(const IceTSparseImage front,
                                                  IceTEnum buffer_pname,
                                                  IceTBoolean check_front,
                                                  IceTBoolean check_back);
-/* icetCompressedCompressedCompositeAlloc of layered images, whose runs
- * are checked as the merge loads them only where the flags say (an image
- * unpackaged for a merge: icetSparseImageUnpackageForMerge); the public
- * call checks both.  The same flags above. */
+/* icetCompressedCompressedCompositeAlloc (composite.c), whose layered
+ * inputs' runs are checked as the merge loads them only where the flags
+ * say (an image unpackaged for a merge: icetSparseImageUnpackageForMerge;
+ * classic inputs ignore them); the public call checks both.  The same
+ * flags above. */
 IceTSparseImage icetSparseLayeredMergeAlloc(const IceTSparseImage front,
                                             const IceTSparseImage back,
                                             IceTEnum buffer_pname,

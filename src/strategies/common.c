@@ -475,8 +475,7 @@ static IceTBoolean roundMergeMany(IceTCompositeChain *chain,
     int next = (chain->last == 0) ? 1 : 0;
     IceTInt step;
 
-    if (!m->layered || k < 3 || k - 1 > ICET_SI_MANY_RECEIVE_MAX
-        || k > ICET_MERGE_MANY_MAX || !blend_pieces()
+    if (!m->layered || k < 3 || k > ICET_MERGE_MANY_MAX || !blend_pieces()
         || !icetLayeredMergeBlendManyFits(own)) {
         return ICET_FALSE;
     }
