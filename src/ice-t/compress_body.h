@@ -40,6 +40,10 @@
  *                         the body layered).  It may write up to a pixel's
  *                         worth of fragments, the record's share of the
  *                         bound, past its end.
+ *   ICETC_PREFETCH(cp, dp, ahead)  hints that the source pixel `ahead`
+ *                         pixels after the one at cp, dp will be read
+ *                         (default none; see compress.c for why layered
+ *                         sources want it).
  * Hooks may read the body's parameter `walk` (a layered source keeps its
  * layer count and a pointer to its findings there).
  * A record is, for each of its n fragments, colour bytes then depth bytes.
@@ -94,6 +98,9 @@ typedef struct {
 #endif
 #ifndef ICETC_WRITE_FRAGMENT_COUNT
 #define ICETC_WRITE_FRAGMENT_COUNT(out, n)
+#endif
+#ifndef ICETC_PREFETCH
+#define ICETC_PREFETCH(cp, dp, ahead)
 #endif
 
 #define ICETC_CONTIGUOUS_ (!ICETC_LAYERED_ \
@@ -172,6 +179,7 @@ static IceTByte *ICETC_FUNCTION(const IceTCompressWalk *walk, IceTByte *out)
                 IceTSizeType k = 0;
                 if (!(ICETC_ACTIVE(cp, dp))) {
                     do {
+                        ICETC_PREFETCH(cp, dp, n - k);
                         k++;
                         cp += color_step;
                         dp += depth_step;
@@ -207,6 +215,7 @@ static IceTByte *ICETC_FUNCTION(const IceTCompressWalk *walk, IceTByte *out)
                             out += (ICETC_DEPTH_BYTES);
                         }
 #endif
+                        ICETC_PREFETCH(cp, dp, n - k);
                         fragments += num_fragments;
                         k++;
                         cp += color_step;
@@ -245,5 +254,6 @@ static IceTByte *ICETC_FUNCTION(const IceTCompressWalk *walk, IceTByte *out)
 #undef ICETC_COUNT_FRAGMENTS
 #undef ICETC_WRITE_FRAGMENT_COUNT
 #undef ICETC_PUT_RECORD
+#undef ICETC_PREFETCH
 #undef ICETC_LAYERED_
 #undef ICETC_CONTIGUOUS_
