@@ -203,50 +203,54 @@ static void depth_errors(void)
 }
 
 /* Copies of ranges equal compressing the range directly. */
-/* Four RGBA_FLOAT layers (the encoder's vector path on x86-64, its loops
- * elsewhere: the same bytes and findings either way).  Slots behind the
- * first empty fragment hold garbage, a NaN depth among it, that must
- * neither be sent nor raise anything; a NaN, an out-of-range or an
- * unsorted depth in an active fragment raises ICET_INVALID_VALUE. */
-static void float4(void)
+/* Four and eight RGBA_FLOAT layers (the encoder's vector path on x86-64,
+ * its loops elsewhere: the same bytes and findings either way).  Slots
+ * behind the first empty fragment hold garbage, a NaN depth among it, that
+ * must neither be sent nor raise anything; a NaN, an out-of-range or an
+ * unsorted depth in an active fragment raises ICET_INVALID_VALUE (the
+ * unsorted one at fragment L/2: across the two groups of four at L = 8). */
+static void float_layers(int L)
 {
-    static IceTFloat color[5*4*4];
-    static IceTFloat depth[5*4];
+    static IceTFloat color[5*8*4];
+    static IceTFloat depth[5*8];
     /* Fragments a pixel (pixel 1 is empty). */
-    static const int count[5] = { 4, 0, 2, 3, 1 };
+    static const int count4[5] = { 4, 0, 2, 3, 1 };
+    static const int count8[5] = { 8, 0, 5, 3, 6 };
+    const int *count = L == 4 ? count4 : count8;
     su_bytes e;
     IceTSparseImage s;
     IceTImage image;
-    int p, l, bad;
+    int p, l, bad, rest;
 
-    th_config("layered compress: four float layers, bytes and findings");
+    th_config("layered compress: %d float layers, bytes and findings", L);
     su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_FLOAT,
              ICET_IMAGE_DEPTH_FLOAT);
     icetDiagnostics(ICET_DIAG_OFF);
     for (bad = 0; bad < 5; bad++) {
         for (p = 0; p < 5; p++) {
-            for (l = 0; l < 4; l++) {
-                IceTFloat *c = color + 4*(4*p + l);
+            for (l = 0; l < L; l++) {
+                IceTFloat *c = color + 4*(L*p + l);
                 const int live = l < count[p];
                 c[0] = 0.125f*(IceTFloat)(p + 1);
                 c[1] = 0.0625f*(IceTFloat)(l + 1);
                 c[2] = live ? 0.25f : 7.0f;
                 c[3] = live ? 0.5f : (l == count[p] ? 0.0f : 1.0f);
-                depth[4*p + l] = live ? 0.1f*(IceTFloat)(p + 1)
-                                        + 0.02f*(IceTFloat)l
+                depth[L*p + l] = live ? 0.1f*(IceTFloat)(p + 1)
+                                        + 0.01f*(IceTFloat)l
                                       : NAN;
             }
         }
         /* bad 1-3 damage an active fragment of pixel 0 or 3; bad 4 puts
          * equal depths in pixel 3 (allowed). */
-        if (bad == 1) depth[4*0 + 3] = NAN;
-        if (bad == 2) depth[4*3 + 2] = 1.5f;
-        if (bad == 3) depth[4*0 + 2] = 0.0f;
-        if (bad == 4) depth[4*3 + 2] = depth[4*3 + 1];
+        if (bad == 1) depth[L*0 + L - 1] = NAN;
+        if (bad == 2) depth[L*3 + 2] = 1.5f;
+        if (bad == 3) depth[L*0 + L/2] = 0.0f;
+        if (bad == 4) depth[L*3 + 2] = depth[L*3 + 1];
         image = icetGetStatePointerLayeredImage(ICET_STRATEGY_BUFFER_0, 5, 1,
-                                                4, color, depth);
+                                                (IceTLayerCount)L, color,
+                                                depth);
         s = icetGetStateBufferSparseLayeredImage(ICET_STRATEGY_BUFFER_1, 5,
-                                                 1, 4);
+                                                 1, (IceTLayerCount)L);
         icetCompressImage(image, s);
         if (bad >= 1 && bad <= 3) {
             TH_CHECK_ICET_ERROR(ICET_INVALID_VALUE);
@@ -258,23 +262,24 @@ static void float4(void)
         su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_FLOAT,
                   ICET_IMAGE_DEPTH_FLOAT, 5, 1, 5);
         /* Run 1: pixel 0; run 2: pixel 1 empty, pixels 2-4. */
-        su_u32(&e, 0); su_u32(&e, 1); su_u32(&e, 4);
-        su_u8(&e, 4);
-        for (l = 0; l < 4; l++) {
+        su_u32(&e, 0); su_u32(&e, 1); su_u32(&e, (unsigned)count[0]);
+        su_u8(&e, (unsigned)count[0]);
+        for (l = 0; l < count[0]; l++) {
             su_raw(&e, color + 4*l, 16);
             su_f32(&e, depth[l]);
         }
-        su_u32(&e, 1); su_u32(&e, 3); su_u32(&e, 2 + 3 + 1);
+        rest = count[2] + count[3] + count[4];
+        su_u32(&e, 1); su_u32(&e, 3); su_u32(&e, (unsigned)rest);
         for (p = 2; p < 5; p++) {
             su_u8(&e, (unsigned)count[p]);
             for (l = 0; l < count[p]; l++) {
-                su_raw(&e, color + 4*(4*p + l), 16);
-                su_f32(&e, depth[4*p + l]);
+                su_raw(&e, color + 4*(L*p + l), 16);
+                su_f32(&e, depth[L*p + l]);
             }
         }
         su_finish(&e);
-        /* 28 + 12 + 1 + 4*20 + 12 + 3 + 6*20 */
-        TH_CHECK_INT(e.n, 28 + 12 + 1 + 80 + 12 + 3 + 120);
+        /* header, two run headers, four counts, 20 bytes a fragment */
+        TH_CHECK_INT(e.n, 28 + 2*12 + 4 + 20*(count[0] + rest));
         SU_CHECK_SPARSE(s, &e);
     }
     su_end();
@@ -460,7 +465,8 @@ int t_layered_bytes(void)
     sizes();
     example_bytes();
     depth_errors();
-    float4();
+    float_layers(4);
+    float_layers(8);
     copy_ranges();
     copy_zero_length_run();
     merge();
