@@ -117,8 +117,10 @@ static inline IceTSizeType icetLayeredCount(const IceTByte *cp,
  * them), and the checks of icetLayeredCount are masks cut to the count.
  * Measured (one rank, 1920x1080, counts uniform in 1..L): encoding 25-30%
  * faster at L = 2 and 4; at L = 8 copying all of them costs more than the
- * mispredictions, and a mask count followed by a copy loop of n was slower
- * still, so more layers keep icetLayeredCount's loop. */
+ * mispredictions when the checks are scalar, and a mask count followed by
+ * a copy loop of n was slower still, so more layers keep
+ * icetLayeredCount's loop, except 8 float layers, whose checks are four
+ * at a time with SSE2 (icetLayeredPutRecordFloatSse, below). */
 #define ICET_LAYERED_FIXED_MAX 4
 #if defined(__GNUC__)
 #define icetLowestSetBit(x) __builtin_ctz(x)
