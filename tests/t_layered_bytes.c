@@ -203,38 +203,50 @@ static void depth_errors(void)
 }
 
 /* Copies of ranges equal compressing the range directly. */
-/* Four and eight RGBA_FLOAT layers (the encoder's vector path on x86-64,
- * its loops elsewhere: the same bytes and findings either way).  Slots
- * behind the first empty fragment hold garbage, a NaN depth among it, that
- * must neither be sent nor raise anything; a NaN, an out-of-range or an
- * unsorted depth in an active fragment raises ICET_INVALID_VALUE (the
- * unsorted one at fragment L/2: across the two groups of four at L = 8). */
-static void float_layers(int L)
+/* Four and eight layers of RGBA_FLOAT or RGBA_UBYTE colour (the encoder's
+ * vector path on x86-64, its loops elsewhere: the same bytes and findings
+ * either way).  Slots behind the first empty fragment hold garbage, a NaN
+ * depth among it, that must neither be sent nor raise anything; a NaN, an
+ * out-of-range or an unsorted depth in an active fragment raises
+ * ICET_INVALID_VALUE (the unsorted one at fragment L/2: across the two
+ * groups of four at L = 8). */
+static void vector_layers(int L, int is_float)
 {
     static IceTFloat color[5*8*4];
+    static IceTUByte bytes[5*8*4];
     static IceTFloat depth[5*8];
     /* Fragments a pixel (pixel 1 is empty). */
     static const int count4[5] = { 4, 0, 2, 3, 1 };
     static const int count8[5] = { 8, 0, 5, 3, 6 };
     const int *count = L == 4 ? count4 : count8;
+    const int cb = is_float ? 16 : 4;
+    const IceTEnum format = is_float ? ICET_IMAGE_COLOR_RGBA_FLOAT
+                                     : ICET_IMAGE_COLOR_RGBA_UBYTE;
+    const IceTByte *colors = is_float ? (const IceTByte *)color
+                                      : (const IceTByte *)bytes;
     su_bytes e;
     IceTSparseImage s;
     IceTImage image;
     int p, l, bad, rest;
 
-    th_config("layered compress: %d float layers, bytes and findings", L);
-    su_begin(ICET_COMPOSITE_MODE_BLEND, ICET_IMAGE_COLOR_RGBA_FLOAT,
-             ICET_IMAGE_DEPTH_FLOAT);
+    th_config("layered compress: %d %s layers, bytes and findings", L,
+              is_float ? "float" : "ubyte");
+    su_begin(ICET_COMPOSITE_MODE_BLEND, format, ICET_IMAGE_DEPTH_FLOAT);
     icetDiagnostics(ICET_DIAG_OFF);
     for (bad = 0; bad < 5; bad++) {
         for (p = 0; p < 5; p++) {
             for (l = 0; l < L; l++) {
                 IceTFloat *c = color + 4*(L*p + l);
+                IceTUByte *b = bytes + 4*(L*p + l);
                 const int live = l < count[p];
                 c[0] = 0.125f*(IceTFloat)(p + 1);
                 c[1] = 0.0625f*(IceTFloat)(l + 1);
                 c[2] = live ? 0.25f : 7.0f;
                 c[3] = live ? 0.5f : (l == count[p] ? 0.0f : 1.0f);
+                b[0] = (IceTUByte)(16*(p + 1));
+                b[1] = (IceTUByte)(l + 1);
+                b[2] = live ? 64 : 0xEE;
+                b[3] = live ? 128 : (l == count[p] ? 0 : 255);
                 depth[L*p + l] = live ? 0.1f*(IceTFloat)(p + 1)
                                         + 0.01f*(IceTFloat)l
                                       : NAN;
@@ -247,7 +259,7 @@ static void float_layers(int L)
         if (bad == 3) depth[L*0 + L/2] = 0.0f;
         if (bad == 4) depth[L*3 + 2] = depth[L*3 + 1];
         image = icetGetStatePointerLayeredImage(ICET_STRATEGY_BUFFER_0, 5, 1,
-                                                (IceTLayerCount)L, color,
+                                                (IceTLayerCount)L, colors,
                                                 depth);
         s = icetGetStateBufferSparseLayeredImage(ICET_STRATEGY_BUFFER_1, 5,
                                                  1, (IceTLayerCount)L);
@@ -259,13 +271,13 @@ static void float_layers(int L)
         TH_CHECK_NO_ICET_ERROR();
         if (bad == 4) continue;   /* ties may be reordered: not these bytes */
         su_reset(&e);
-        su_header(&e, LAYERED_MAGIC, ICET_IMAGE_COLOR_RGBA_FLOAT,
-                  ICET_IMAGE_DEPTH_FLOAT, 5, 1, 5);
+        su_header(&e, LAYERED_MAGIC, (IceTInt)format, ICET_IMAGE_DEPTH_FLOAT,
+                  5, 1, 5);
         /* Run 1: pixel 0; run 2: pixel 1 empty, pixels 2-4. */
         su_u32(&e, 0); su_u32(&e, 1); su_u32(&e, (unsigned)count[0]);
         su_u8(&e, (unsigned)count[0]);
         for (l = 0; l < count[0]; l++) {
-            su_raw(&e, color + 4*l, 16);
+            su_raw(&e, colors + cb*l, (size_t)cb);
             su_f32(&e, depth[l]);
         }
         rest = count[2] + count[3] + count[4];
@@ -273,13 +285,13 @@ static void float_layers(int L)
         for (p = 2; p < 5; p++) {
             su_u8(&e, (unsigned)count[p]);
             for (l = 0; l < count[p]; l++) {
-                su_raw(&e, color + 4*(L*p + l), 16);
+                su_raw(&e, colors + cb*(L*p + l), (size_t)cb);
                 su_f32(&e, depth[L*p + l]);
             }
         }
         su_finish(&e);
-        /* header, two run headers, four counts, 20 bytes a fragment */
-        TH_CHECK_INT(e.n, 28 + 2*12 + 4 + 20*(count[0] + rest));
+        /* header, two run headers, four counts, a fragment's bytes each */
+        TH_CHECK_INT(e.n, 28 + 2*12 + 4 + (cb + 4)*(count[0] + rest));
         SU_CHECK_SPARSE(s, &e);
     }
     su_end();
@@ -465,8 +477,10 @@ int t_layered_bytes(void)
     sizes();
     example_bytes();
     depth_errors();
-    float_layers(4);
-    float_layers(8);
+    vector_layers(4, 1);
+    vector_layers(8, 1);
+    vector_layers(4, 0);
+    vector_layers(8, 0);
     copy_ranges();
     copy_zero_length_run();
     merge();

@@ -119,8 +119,8 @@ static inline IceTSizeType icetLayeredCount(const IceTByte *cp,
  * faster at L = 2 and 4; at L = 8 copying all of them costs more than the
  * mispredictions when the checks are scalar, and a mask count followed by
  * a copy loop of n was slower still, so more layers keep
- * icetLayeredCount's loop, except 8 float layers, whose checks are four
- * at a time with SSE2 (icetLayeredPutRecordFloatSse, below). */
+ * icetLayeredCount's loop, except 8 layers, whose checks are four at a
+ * time with SSE2 (icetLayeredPutRecordSse, below). */
 #define ICET_LAYERED_FIXED_MAX 4
 #if defined(__GNUC__)
 #define icetLowestSetBit(x) __builtin_ctz(x)
@@ -153,23 +153,29 @@ ICET_ALWAYS_INLINE void icetLayeredCopyFragments(IceTByte *rec,
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
-/* Four or eight RGBA_FLOAT layers (groups = 1 or 2, a constant at each
- * call): the same record and findings as the loops of
- * icetLayeredPutRecord, four fragments and their depths at a time in
- * registers.  The alphas are gathered by shuffles, and every check is one
- * compare of four depths (each against the one before it for the order
- * and ties; lane 0 of the first group has none).  NaN fails every
- * compare, as in the loops.  All fragments are copied, as in the fixed
- * loop.  Measured (one rank, 1920x1080, counts uniform in 1..L on half
- * the pixels): 10.1 ms to 7.2 ms at four layers, 18.5 ms to 15 ms at
- * eight (with the prefetch). */
-ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordFloatSse(IceTByte *out,
-                                                         const IceTByte *cp,
-                                                         const IceTByte *dp,
-                                                         IceTSizeType *num,
-                                                         unsigned *findings,
-                                                         const int groups)
+/* Four or eight layers (groups = 1 or 2) of RGBA_FLOAT or RGBA_UBYTE
+ * colour (is_float), both constants at each call: the same record and
+ * findings as the loops of icetLayeredPutRecord, four fragments and their
+ * depths at a time in registers.  The alphas are gathered by shuffles
+ * (float) or a byte compare (UBYTE), and every check is one compare of
+ * four depths (each against the one before it for the order and ties;
+ * lane 0 of the first group has none).  NaN fails every compare, as in
+ * the loops.  All fragments are copied, as in the fixed loop; a UBYTE
+ * group's four records (colour, depth, colour, depth...) are two
+ * interleaving stores.  Measured (icetCompressImage on one rank,
+ * 1920x1080, counts uniform in 1..L on half the pixels, against the loops
+ * and no prefetch): float 10.2 to 5.2 ms at four layers and 29.5 to 14.6
+ * ms at eight (with the prefetch); UBYTE 9.2 to 4.5 ms at four and 19.6
+ * to 8.2 ms at eight. */
+ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
+                                                    const IceTByte *cp,
+                                                    const IceTByte *dp,
+                                                    IceTSizeType *num,
+                                                    unsigned *findings,
+                                                    const int groups,
+                                                    const int is_float)
 {
+    const IceTSizeType frag = is_float ? 20 : 8;
     IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
     const __m128 zero = _mm_setzero_ps();
     const __m128 one = _mm_set1_ps(1.0f);
@@ -178,38 +184,58 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordFloatSse(IceTByte *out,
     IceTSizeType n;
     int g, i;
     for (g = 0; g < groups; g++) {
-        const IceTByte *c = cp + 64*g;
-        const __m128 c0 = _mm_loadu_ps((const float *)(const void *)c);
-        const __m128 c1 = _mm_loadu_ps((const float *)(const void *)(c + 16));
-        const __m128 c2 = _mm_loadu_ps((const float *)(const void *)(c + 32));
-        const __m128 c3 = _mm_loadu_ps((const float *)(const void *)(c + 48));
         const __m128 d =
             _mm_loadu_ps((const float *)(const void *)(dp + 16*g));
-        /* Lanes 0-3: the alphas of the group's fragments. */
-        const __m128 alphas = _mm_shuffle_ps(
-            _mm_shuffle_ps(c0, c1, _MM_SHUFFLE(3, 3, 3, 3)),
-            _mm_shuffle_ps(c2, c3, _MM_SHUFFLE(3, 3, 3, 3)),
-            _MM_SHUFFLE(2, 0, 2, 0));
         /* Lane i: the depth before the group's fragment i. */
         const __m128 before = g == 0
             ? _mm_shuffle_ps(d, d, _MM_SHUFFLE(2, 1, 0, 0))
             : _mm_shuffle_ps(_mm_shuffle_ps(last, d, _MM_SHUFFLE(0, 0, 3, 3)),
                              d, _MM_SHUFFLE(2, 1, 2, 0));
         const int shift = 4*g;
-        empty |= (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(alphas, zero))
-                 << shift;
+        unsigned zeros;
+        if (is_float) {
+            const IceTByte *c = cp + 64*g;
+            IceTByte *r = rec + 80*g;
+            const __m128 c0 = _mm_loadu_ps((const float *)(const void *)c);
+            const __m128 c1 =
+                _mm_loadu_ps((const float *)(const void *)(c + 16));
+            const __m128 c2 =
+                _mm_loadu_ps((const float *)(const void *)(c + 32));
+            const __m128 c3 =
+                _mm_loadu_ps((const float *)(const void *)(c + 48));
+            /* Lanes 0-3: the alphas of the group's fragments. */
+            const __m128 alphas = _mm_shuffle_ps(
+                _mm_shuffle_ps(c0, c1, _MM_SHUFFLE(3, 3, 3, 3)),
+                _mm_shuffle_ps(c2, c3, _MM_SHUFFLE(3, 3, 3, 3)),
+                _MM_SHUFFLE(2, 0, 2, 0));
+            zeros = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(alphas, zero));
+            _mm_storeu_ps((float *)(void *)r, c0);
+            _mm_storeu_ps((float *)(void *)(r + 20), c1);
+            _mm_storeu_ps((float *)(void *)(r + 40), c2);
+            _mm_storeu_ps((float *)(void *)(r + 60), c3);
+            for (i = 0; i < 4; i++) {
+                memcpy(r + 20*i + 16, dp + 16*g + 4*i, 4);
+            }
+        } else {
+            const __m128i c =
+                _mm_loadu_si128((const __m128i *)(const void *)(cp + 16*g));
+            const __m128i di = _mm_castps_si128(d);
+            /* Bytes 3, 7, 11 and 15 are the alphas. */
+            const unsigned m = (unsigned)_mm_movemask_epi8(
+                _mm_cmpeq_epi8(c, _mm_setzero_si128()));
+            zeros = ((m >> 3) & 1u) | ((m >> 6) & 2u) | ((m >> 9) & 4u)
+                  | ((m >> 12) & 8u);
+            _mm_storeu_si128((__m128i *)(void *)(rec + 32*g),
+                             _mm_unpacklo_epi32(c, di));
+            _mm_storeu_si128((__m128i *)(void *)(rec + 32*g + 16),
+                             _mm_unpackhi_epi32(c, di));
+        }
+        empty |= zeros << shift;
         ok |= (unsigned)_mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(d, zero),
                                                    _mm_cmple_ps(d, one)))
               << shift;
         order |= (unsigned)_mm_movemask_ps(_mm_cmplt_ps(d, before)) << shift;
         ties |= (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before)) << shift;
-        _mm_storeu_ps((float *)(void *)(rec + 80*g), c0);
-        _mm_storeu_ps((float *)(void *)(rec + 80*g + 20), c1);
-        _mm_storeu_ps((float *)(void *)(rec + 80*g + 40), c2);
-        _mm_storeu_ps((float *)(void *)(rec + 80*g + 60), c3);
-        for (i = 0; i < 4; i++) {
-            memcpy(rec + 80*g + 20*i + 16, dp + 16*g + 4*i, 4);
-        }
         last = d;
     }
     order &= ok & ~1u;
@@ -221,7 +247,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordFloatSse(IceTByte *out,
     if (ties & live) *findings |= ICET_FOUND_TIES;
     icetStoreLayerCount(out, n);
     *num = n;
-    return rec + n*20;
+    return rec + n*frag;
 }
 #endif
 
@@ -241,8 +267,9 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
     IceTFloat prev;
     IceTSizeType n, i;
 #if defined(__SSE2__)
-    if (is_float && layers == 8) {
-        return icetLayeredPutRecordFloatSse(out, cp, dp, num, findings, 2);
+    if (layers == 8) {
+        return icetLayeredPutRecordSse(out, cp, dp, num, findings, 2,
+                                       is_float);
     }
 #endif
     if (layers > ICET_LAYERED_FIXED_MAX) {
@@ -254,8 +281,9 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
         return rec + n*frag;
     }
 #if defined(__SSE2__)
-    if (is_float && layers == 4) {
-        return icetLayeredPutRecordFloatSse(out, cp, dp, num, findings, 1);
+    if (layers == 4) {
+        return icetLayeredPutRecordSse(out, cp, dp, num, findings, 1,
+                                       is_float);
     }
 #endif
     empty = 1u << layers;
