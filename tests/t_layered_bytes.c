@@ -203,7 +203,7 @@ static void depth_errors(void)
 }
 
 /* Copies of ranges equal compressing the range directly. */
-/* Four and eight layers of RGBA_FLOAT or RGBA_UBYTE colour (the encoder's
+/* Two, four and eight layers of RGBA_FLOAT or RGBA_UBYTE colour (the encoder's
  * vector path on x86-64, its loops elsewhere: the same bytes and findings
  * either way).  Slots behind the first empty fragment hold garbage, a NaN
  * depth among it, that must neither be sent nor raise anything; a NaN, an
@@ -216,9 +216,10 @@ static void vector_layers(int L, int is_float)
     static IceTUByte bytes[5*8*4];
     static IceTFloat depth[5*8];
     /* Fragments a pixel (pixel 1 is empty). */
+    static const int count2[5] = { 2, 0, 1, 2, 1 };
     static const int count4[5] = { 4, 0, 2, 3, 1 };
     static const int count8[5] = { 8, 0, 5, 3, 6 };
-    const int *count = L == 4 ? count4 : count8;
+    const int *count = L == 2 ? count2 : L == 4 ? count4 : count8;
     const int cb = is_float ? 16 : 4;
     const IceTEnum format = is_float ? ICET_IMAGE_COLOR_RGBA_FLOAT
                                      : ICET_IMAGE_COLOR_RGBA_UBYTE;
@@ -255,9 +256,9 @@ static void vector_layers(int L, int is_float)
         /* bad 1-3 damage an active fragment of pixel 0 or 3; bad 4 puts
          * equal depths in pixel 3 (allowed). */
         if (bad == 1) depth[L*0 + L - 1] = NAN;
-        if (bad == 2) depth[L*3 + 2] = 1.5f;
+        if (bad == 2) depth[L*3 + count[3] - 1] = 1.5f;
         if (bad == 3) depth[L*0 + L/2] = 0.0f;
-        if (bad == 4) depth[L*3 + 2] = depth[L*3 + 1];
+        if (bad == 4) depth[L*3 + count[3] - 1] = depth[L*3 + count[3] - 2];
         image = icetGetStatePointerLayeredImage(ICET_STRATEGY_BUFFER_0, 5, 1,
                                                 (IceTLayerCount)L, colors,
                                                 depth);
@@ -477,8 +478,10 @@ int t_layered_bytes(void)
     sizes();
     example_bytes();
     depth_errors();
+    vector_layers(2, 1);
     vector_layers(4, 1);
     vector_layers(8, 1);
+    vector_layers(2, 0);
     vector_layers(4, 0);
     vector_layers(8, 0);
     copy_ranges();

@@ -119,8 +119,9 @@ static inline IceTSizeType icetLayeredCount(const IceTByte *cp,
  * faster at L = 2 and 4; at L = 8 copying all of them costs more than the
  * mispredictions when the checks are scalar, and a mask count followed by
  * a copy loop of n was slower still, so more layers keep
- * icetLayeredCount's loop, except 8 layers, whose checks are four at a
- * time with SSE2 (icetLayeredPutRecordSse, below). */
+ * icetLayeredCount's loop.  With SSE2, 2, 4 and 8 layers have encoders of
+ * their own (icetCompressLayeredFixed, below) whose checks are four at a
+ * time and which copy all fragments at 8 layers too. */
 #define ICET_LAYERED_FIXED_MAX 4
 #if defined(__GNUC__)
 #define icetLowestSetBit(x) __builtin_ctz(x)
@@ -164,9 +165,9 @@ ICET_ALWAYS_INLINE void icetLayeredCopyFragments(IceTByte *rec,
  * group's four records (colour, depth, colour, depth...) are two
  * interleaving stores.  Measured (icetCompressImage on one rank,
  * 1920x1080, counts uniform in 1..L on half the pixels, against the loops
- * and no prefetch): float 10.2 to 5.2 ms at four layers and 29.5 to 14.6
- * ms at eight (with the prefetch); UBYTE 9.2 to 4.5 ms at four and 19.6
- * to 8.2 ms at eight. */
+ * with a run-time layer count): float 10.2 to 4.9 ms at four layers and
+ * 30.1 to 15.3 ms at eight (with the prefetch; 17.1 ms without); UBYTE
+ * 9.2 to 3.3 ms at four and 19.7 to 7.8 ms at eight. */
 ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
                                                     const IceTByte *cp,
                                                     const IceTByte *dp,
@@ -249,6 +250,65 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
     *num = n;
     return rec + n*frag;
 }
+
+/* Two layers: as above with the two fragments in the low lanes (UBYTE
+ * colour and the depths are 8-byte loads, so nothing past the pixel is
+ * read).  icetCompressImage as above: UBYTE 5.8 to 2.8 ms, float 5.2 to
+ * 3.5 ms. */
+ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
+                                                     const IceTByte *cp,
+                                                     const IceTByte *dp,
+                                                     IceTSizeType *num,
+                                                     unsigned *findings,
+                                                     const int is_float)
+{
+    const IceTSizeType frag = is_float ? 20 : 8;
+    IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
+    const __m128 zero = _mm_setzero_ps();
+    double dd;
+    __m128 d, before;
+    unsigned m, empty, ok, order, ties, live;
+    IceTSizeType n;
+    memcpy(&dd, dp, 8);         /* 8-byte loads at any alignment */
+    d = _mm_castpd_ps(_mm_set_sd(dd));
+    before = _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 1, 0, 0));
+    if (is_float) {
+        const __m128 c0 = _mm_loadu_ps((const float *)(const void *)cp);
+        const __m128 c1 = _mm_loadu_ps((const float *)(const void *)(cp + 16));
+        /* Lanes 0 and 2 hold the alphas of fragments 0 and 1. */
+        const __m128 alphas = _mm_shuffle_ps(c0, c1, _MM_SHUFFLE(3, 3, 3, 3));
+        m = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(alphas, zero));
+        empty = (m & 1u) | ((m >> 1) & 2u);
+        _mm_storeu_ps((float *)(void *)rec, c0);
+        memcpy(rec + 16, dp, 4);
+        _mm_storeu_ps((float *)(void *)(rec + 20), c1);
+        memcpy(rec + 36, dp + 4, 4);
+    } else {
+        double cc;
+        __m128i c;
+        memcpy(&cc, cp, 8);
+        c = _mm_castpd_si128(_mm_set_sd(cc));
+        /* Bytes 3 and 7 are the alphas. */
+        m = (unsigned)_mm_movemask_epi8(
+            _mm_cmpeq_epi8(c, _mm_setzero_si128()));
+        empty = ((m >> 3) & 1u) | ((m >> 6) & 2u);
+        _mm_storeu_si128((__m128i *)(void *)rec,
+                         _mm_unpacklo_epi32(c, _mm_castps_si128(d)));
+    }
+    empty |= 4u;
+    ok = (unsigned)_mm_movemask_ps(_mm_and_ps(
+             _mm_cmpge_ps(d, zero), _mm_cmple_ps(d, _mm_set1_ps(1.0f)))) & 3u;
+    order = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(d, before)) & ok & 2u;
+    ties = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before)) & ok & 2u;
+    n = (IceTSizeType)icetLowestSetBit(empty);
+    live = (1u << n) - 1u;
+    if (~ok & live) *findings |= ICET_FOUND_BAD_DEPTH;
+    if (order & live) *findings |= ICET_FOUND_BAD_ORDER;
+    if (ties & live) *findings |= ICET_FOUND_TIES;
+    icetStoreLayerCount(out, n);
+    *num = n;
+    return rec + n*frag;
+}
 #endif
 
 ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
@@ -266,12 +326,6 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
     unsigned empty, bad = 0, order = 0, ties = 0, live;
     IceTFloat prev;
     IceTSizeType n, i;
-#if defined(__SSE2__)
-    if (layers == 8) {
-        return icetLayeredPutRecordSse(out, cp, dp, num, findings, 2,
-                                       is_float);
-    }
-#endif
     if (layers > ICET_LAYERED_FIXED_MAX) {
         n = icetLayeredCount(cp, dp, layers, findings, color_bytes,
                              alpha_offset, is_float);
@@ -280,12 +334,6 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
         *num = n;
         return rec + n*frag;
     }
-#if defined(__SSE2__)
-    if (layers == 4) {
-        return icetLayeredPutRecordSse(out, cp, dp, num, findings, 1,
-                                       is_float);
-    }
-#endif
     empty = 1u << layers;
     for (i = 0; i < layers; i++) {
         const IceTByte *alpha = cp + i*color_bytes + alpha_offset;
@@ -388,24 +436,25 @@ static inline int icetLayeredFrontActive(const IceTByte *cp,
     return 1;
 }
 
-/* A source pixel of more than 64 bytes of colour (RGBA_FLOAT beyond four
- * layers) spans several cache lines, and the encoder reads only up to its
- * first empty fragment: the hardware sees a stream with holes in it and
- * stops fetching ahead.  So the pixel ICET_LAYERED_PREFETCH_AHEAD ahead
- * is asked for (its first two lines of colour and its depths) while this
- * one is encoded; only within the stretch, so every address is one the
- * walk will read.  Measured on one rank, 1920x1080 RGBA_FLOAT, counts
- * uniform in 1..8 on half the pixels: 22 ms to 17 ms; at four layers
- * (one line) no change, hence the threshold. */
+/* Eight RGBA_FLOAT layers are 128 bytes of colour a pixel, and the
+ * encoder reads a pixel only up to its first empty fragment: the hardware
+ * sees a stream with holes in it and stops fetching ahead.  So that
+ * encoder asks for the pixel ICET_LAYERED_PREFETCH_AHEAD ahead (its two
+ * lines of colour and its depths) while it encodes this one; only within
+ * the stretch, so every address is one the walk will read.  Measured on
+ * one rank, 1920x1080, counts uniform in 1..8 on half the pixels: 22 ms
+ * to 17 ms for the loop of the time.  At 3, 5, 6 and 16 layers it cost
+ * 5-10% (the hardware kept up, or the lines a pixel were too many to
+ * name), so only the 8-layer float encoder has it. */
 #define ICET_LAYERED_PREFETCH_AHEAD 32
 ICET_ALWAYS_INLINE void icetLayeredPrefetch(const IceTByte *cp,
                                             const IceTByte *dp,
                                             IceTSizeType remaining,
-                                            IceTSizeType color_step,
-                                            IceTSizeType depth_step)
+                                            const IceTSizeType color_step,
+                                            const IceTSizeType depth_step)
 {
 #if defined(__GNUC__)
-    if (color_step > 64 && remaining > ICET_LAYERED_PREFETCH_AHEAD) {
+    if (remaining > ICET_LAYERED_PREFETCH_AHEAD) {
         const IceTByte *c = cp + ICET_LAYERED_PREFETCH_AHEAD*color_step;
         __builtin_prefetch(c);
         __builtin_prefetch(c + 64);
@@ -415,9 +464,6 @@ ICET_ALWAYS_INLINE void icetLayeredPrefetch(const IceTByte *cp,
     (void)cp; (void)dp; (void)remaining; (void)color_step; (void)depth_step;
 #endif
 }
-#define ICET_LAYERED_PREFETCH_(cp, dp, ahead, color_bytes, depth_bytes)     \
-    icetLayeredPrefetch((cp), (dp), (ahead), (color_bytes)*walk->layers,    \
-                        (depth_bytes)*walk->layers)
 
 /* The hooks every layered encoding shares: a run header ends with the
  * run's fragment total, a record starts with its count (for one layer the
@@ -431,8 +477,6 @@ ICET_ALWAYS_INLINE void icetLayeredPrefetch(const IceTByte *cp,
     } while (0)
 
 #define ICETC_FUNCTION        icetCompressLayeredUByte
-#define ICETC_PREFETCH(cp, dp, ahead) \
-    ICET_LAYERED_PREFETCH_((cp), (dp), (ahead), 4, 4)
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  (walk->layers > 0 && (cp)[3] != 0)
@@ -447,8 +491,6 @@ ICET_ALWAYS_INLINE void icetLayeredPrefetch(const IceTByte *cp,
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFloat
-#define ICETC_PREFETCH(cp, dp, ahead) \
-    ICET_LAYERED_PREFETCH_((cp), (dp), (ahead), 16, 4)
 #define ICETC_COLOR_BYTES     16
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  \
@@ -463,6 +505,117 @@ ICET_ALWAYS_INLINE void icetLayeredPrefetch(const IceTByte *cp,
     ((out) = icetLayeredPutRecord((out), (cp), (dp), &(n), walk->layers,    \
                                   walk->findings, 16, 12, 1))
 #include "compress_body.h"
+
+/* The encoder of a constant layer count for these layers, or NULL (then
+ * the two above, for any count). */
+typedef IceTByte *(*IceTLayeredEncoder)(const IceTCompressWalk *,
+                                        IceTByte *);
+
+#if defined(__SSE2__)
+/* 2, 4 and 8 layers: a constant layer count and the vector records above,
+ * chosen once an image (icetCompressLayeredFixed). */
+#define ICETC_FUNCTION        icetCompressLayered2UByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_PIXEL_ELEMENTS  2
+#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecordSse2((out), (cp), (dp), &(n),              \
+                                      walk->findings, 0))
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayered2Float
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_PIXEL_ELEMENTS  2
+#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecordSse2((out), (cp), (dp), &(n),              \
+                                      walk->findings, 1))
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayered4UByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_PIXEL_ELEMENTS  4
+#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
+                                     walk->findings, 1, 0))
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayered4Float
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_PIXEL_ELEMENTS  4
+#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
+                                     walk->findings, 1, 1))
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayered8UByte
+#define ICETC_COLOR_BYTES     4
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_PIXEL_ELEMENTS  8
+#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
+                                     walk->findings, 2, 0))
+#include "compress_body.h"
+
+#define ICETC_FUNCTION        icetCompressLayered8Float
+#define ICETC_COLOR_BYTES     16
+#define ICETC_DEPTH_BYTES     4
+#define ICETC_PIXEL_ELEMENTS  8
+#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
+#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
+#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
+#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
+#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
+    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
+                                     walk->findings, 2, 1))
+#define ICETC_PREFETCH(cp, dp, ahead)                                        \
+    icetLayeredPrefetch((cp), (dp), (ahead), 128, 32)
+#include "compress_body.h"
+
+static IceTLayeredEncoder icetCompressLayeredFixed(IceTSizeType layers,
+                                                   int is_float)
+{
+    switch (layers) {
+      case 2: return is_float ? icetCompressLayered2Float
+                              : icetCompressLayered2UByte;
+      case 4: return is_float ? icetCompressLayered4Float
+                              : icetCompressLayered4UByte;
+      case 8: return is_float ? icetCompressLayered8Float
+                              : icetCompressLayered8UByte;
+      default: return NULL;
+    }
+}
+#else
+static IceTLayeredEncoder icetCompressLayeredFixed(IceTSizeType layers,
+                                                   int is_float)
+{
+    (void)layers;
+    (void)is_float;
+    return NULL;
+}
+#endif
 
 /* One layer (the common case): every active pixel has exactly one
  * fragment, so the count is a constant and the copies have fixed sizes.
@@ -530,8 +683,6 @@ static inline IceTSizeType icetIntervalCheckOne(const IceTByte *dp,
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFrontUByte
-#define ICETC_PREFETCH(cp, dp, ahead) \
-    ICET_LAYERED_PREFETCH_((cp), (dp), (ahead), 4, 4)
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  \
@@ -540,8 +691,6 @@ static inline IceTSizeType icetIntervalCheckOne(const IceTByte *dp,
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressLayeredFrontFloat
-#define ICETC_PREFETCH(cp, dp, ahead) \
-    ICET_LAYERED_PREFETCH_((cp), (dp), (ahead), 16, 4)
 #define ICETC_COLOR_BYTES     16
 #define ICETC_DEPTH_BYTES     4
 #define ICETC_ACTIVE(cp, dp)  \
@@ -550,8 +699,6 @@ static inline IceTSizeType icetIntervalCheckOne(const IceTByte *dp,
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressIntervalUByte
-#define ICETC_PREFETCH(cp, dp, ahead) \
-    ICET_LAYERED_PREFETCH_((cp), (dp), (ahead), 4, 8)
 #define ICETC_COLOR_BYTES     4
 #define ICETC_DEPTH_BYTES     8
 #define ICETC_ACTIVE(cp, dp)  (walk->layers > 0 && (cp)[3] != 0)
@@ -565,8 +712,6 @@ static inline IceTSizeType icetIntervalCheckOne(const IceTByte *dp,
 #include "compress_body.h"
 
 #define ICETC_FUNCTION        icetCompressIntervalFloat
-#define ICETC_PREFETCH(cp, dp, ahead) \
-    ICET_LAYERED_PREFETCH_((cp), (dp), (ahead), 16, 8)
 #define ICETC_COLOR_BYTES     16
 #define ICETC_DEPTH_BYTES     8
 #define ICETC_ACTIVE(cp, dp)  \
@@ -718,9 +863,15 @@ static void icetCompressWalkLayered(const IceTImage image,
                 ? icetCompressLayered1UByte(walk, runs)
                 : icetCompressLayered1Float(walk, runs);
         } else {
-            end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
-                ? icetCompressLayeredUByte(walk, runs)
-                : icetCompressLayeredFloat(walk, runs);
+            const IceTLayeredEncoder fixed = icetCompressLayeredFixed(layers,
+                in_color != ICET_IMAGE_COLOR_RGBA_UBYTE);
+            if (fixed != NULL) {
+                end = fixed(walk, runs);
+            } else {
+                end = in_color == ICET_IMAGE_COLOR_RGBA_UBYTE
+                    ? icetCompressLayeredUByte(walk, runs)
+                    : icetCompressLayeredFloat(walk, runs);
+            }
         }
         if (findings & ICET_FOUND_TIES) {
             icetLayeredCanonicalize(runs, end,
