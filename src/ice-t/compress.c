@@ -136,6 +136,29 @@ static int icetLowestSetBit(unsigned x)    /* x != 0 */
     return n;
 }
 #endif
+/* The end of a record whose checks were made as masks over its slots
+ * (bit i for fragment i; empty has a bit set past the last slot): the
+ * findings of the fragments before the first empty one, and the count
+ * stored.  Returns the end of the record. */
+ICET_ALWAYS_INLINE IceTByte *icetLayeredEndRecord(IceTByte *out,
+                                                 IceTSizeType *num,
+                                                 unsigned *findings,
+                                                 unsigned empty,
+                                                 unsigned bad,
+                                                 unsigned order,
+                                                 unsigned ties,
+                                                 const IceTSizeType frag)
+{
+    const IceTSizeType n = (IceTSizeType)icetLowestSetBit(empty);
+    const unsigned live = (1u << n) - 1u;
+    if (bad & live) *findings |= ICET_FOUND_BAD_DEPTH;
+    if (order & live) *findings |= ICET_FOUND_BAD_ORDER;
+    if (ties & live) *findings |= ICET_FOUND_TIES;
+    icetStoreLayerCount(out, n);
+    *num = n;
+    return out + ICET_LAYER_COUNT_BYTES + n*frag;
+}
+
 /* Fragments 0 .. count-1 of the source pixel at cp, dp as record fragments
  * (colour, then depth) from rec on. */
 ICET_ALWAYS_INLINE void icetLayeredCopyFragments(IceTByte *rec,
@@ -180,9 +203,8 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
     IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
     const __m128 zero = _mm_setzero_ps();
     const __m128 one = _mm_set1_ps(1.0f);
-    unsigned empty = 1u << 4*groups, ok = 0, order = 0, ties = 0, live;
+    unsigned empty = 1u << 4*groups, ok = 0, order = 0, ties = 0;
     __m128 last = zero;
-    IceTSizeType n;
     int g, i;
     for (g = 0; g < groups; g++) {
         const __m128 d =
@@ -239,16 +261,8 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
         ties |= (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before)) << shift;
         last = d;
     }
-    order &= ok & ~1u;
-    ties &= ok & ~1u;
-    n = (IceTSizeType)icetLowestSetBit(empty);
-    live = (1u << n) - 1u;
-    if (~ok & live) *findings |= ICET_FOUND_BAD_DEPTH;
-    if (order & live) *findings |= ICET_FOUND_BAD_ORDER;
-    if (ties & live) *findings |= ICET_FOUND_TIES;
-    icetStoreLayerCount(out, n);
-    *num = n;
-    return rec + n*frag;
+    return icetLayeredEndRecord(out, num, findings, empty, ~ok,
+                                order & ok & ~1u, ties & ok & ~1u, frag);
 }
 
 /* Two layers: as above with the two fragments in the low lanes (UBYTE
@@ -267,8 +281,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
     const __m128 zero = _mm_setzero_ps();
     double dd;
     __m128 d, before;
-    unsigned m, empty, ok, order, ties, live;
-    IceTSizeType n;
+    unsigned m, empty, ok, order, ties;
     memcpy(&dd, dp, 8);         /* 8-byte loads at any alignment */
     d = _mm_castpd_ps(_mm_set_sd(dd));
     before = _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 1, 0, 0));
@@ -300,14 +313,8 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
              _mm_cmpge_ps(d, zero), _mm_cmple_ps(d, _mm_set1_ps(1.0f)))) & 3u;
     order = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(d, before)) & ok & 2u;
     ties = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before)) & ok & 2u;
-    n = (IceTSizeType)icetLowestSetBit(empty);
-    live = (1u << n) - 1u;
-    if (~ok & live) *findings |= ICET_FOUND_BAD_DEPTH;
-    if (order & live) *findings |= ICET_FOUND_BAD_ORDER;
-    if (ties & live) *findings |= ICET_FOUND_TIES;
-    icetStoreLayerCount(out, n);
-    *num = n;
-    return rec + n*frag;
+    return icetLayeredEndRecord(out, num, findings, empty, ~ok, order, ties,
+                                frag);
 }
 #endif
 
@@ -323,7 +330,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
 {
     const IceTSizeType frag = color_bytes + 4;
     IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
-    unsigned empty, bad = 0, order = 0, ties = 0, live;
+    unsigned empty, bad = 0, order = 0, ties = 0;
     IceTFloat prev;
     IceTSizeType n, i;
     if (layers > ICET_LAYERED_FIXED_MAX) {
@@ -341,7 +348,6 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
                                        : (unsigned)(*alpha == 0);
         empty |= zero << i;
     }
-    n = (IceTSizeType)icetLowestSetBit(empty);
     icetLayeredCopyFragments(rec, cp, dp, layers, color_bytes);
     prev = icetLoadF32(dp);
     bad = (unsigned)!(prev >= 0.0f && prev <= 1.0f);
@@ -353,13 +359,8 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecord(IceTByte *out,
         ties |= (ok & (unsigned)(d == prev)) << i;
         prev = d;
     }
-    live = (1u << n) - 1u;
-    if (bad & live) *findings |= ICET_FOUND_BAD_DEPTH;
-    if (order & live) *findings |= ICET_FOUND_BAD_ORDER;
-    if (ties & live) *findings |= ICET_FOUND_TIES;
-    icetStoreLayerCount(out, n);
-    *num = n;
-    return rec + n*frag;
+    return icetLayeredEndRecord(out, num, findings, empty, bad, order, ties,
+                                frag);
 }
 
 /* Intervals (DEPTH_FLOAT_INTERVAL, two floats a fragment): the pixel's
@@ -514,85 +515,31 @@ typedef IceTByte *(*IceTLayeredEncoder)(const IceTCompressWalk *,
 #if defined(__SSE2__)
 /* 2, 4 and 8 layers: a constant layer count and the vector records above,
  * chosen once an image (icetCompressLayeredFixed). */
-#define ICETC_FUNCTION        icetCompressLayered2UByte
-#define ICETC_COLOR_BYTES     4
-#define ICETC_DEPTH_BYTES     4
-#define ICETC_PIXEL_ELEMENTS  2
-#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
-#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
-#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
-    ((out) = icetLayeredPutRecordSse2((out), (cp), (dp), &(n),              \
-                                      walk->findings, 0))
-#include "compress_body.h"
-
-#define ICETC_FUNCTION        icetCompressLayered2Float
-#define ICETC_COLOR_BYTES     16
-#define ICETC_DEPTH_BYTES     4
-#define ICETC_PIXEL_ELEMENTS  2
-#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
-#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
-#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
-    ((out) = icetLayeredPutRecordSse2((out), (cp), (dp), &(n),              \
-                                      walk->findings, 1))
-#include "compress_body.h"
-
-#define ICETC_FUNCTION        icetCompressLayered4UByte
-#define ICETC_COLOR_BYTES     4
-#define ICETC_DEPTH_BYTES     4
-#define ICETC_PIXEL_ELEMENTS  4
-#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
-#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
-#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
-    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
-                                     walk->findings, 1, 0))
-#include "compress_body.h"
-
-#define ICETC_FUNCTION        icetCompressLayered4Float
-#define ICETC_COLOR_BYTES     16
-#define ICETC_DEPTH_BYTES     4
-#define ICETC_PIXEL_ELEMENTS  4
-#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
-#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
-#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
-    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
-                                     walk->findings, 1, 1))
-#include "compress_body.h"
-
-#define ICETC_FUNCTION        icetCompressLayered8UByte
-#define ICETC_COLOR_BYTES     4
-#define ICETC_DEPTH_BYTES     4
-#define ICETC_PIXEL_ELEMENTS  8
-#define ICETC_ACTIVE(cp, dp)  ((cp)[3] != 0)
-#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
-#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
-    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
-                                     walk->findings, 2, 0))
-#include "compress_body.h"
-
-#define ICETC_FUNCTION        icetCompressLayered8Float
-#define ICETC_COLOR_BYTES     16
-#define ICETC_DEPTH_BYTES     4
-#define ICETC_PIXEL_ELEMENTS  8
-#define ICETC_ACTIVE(cp, dp)  (icetLoadF32((cp) + 12) != 0.0f)
-#define ICETC_RUN_HEADER_BYTES ICET_LAYERED_RUN_HEADER_BYTES
-#define ICETC_WRITE_RUN_EXTRA ICET_LAYERED_RUN_EXTRA_
-#define ICETC_COUNT_FRAGMENTS(cp, dp, n) ((void)(n))
-#define ICETC_PUT_RECORD(out, cp, dp, n)                                     \
-    ((out) = icetLayeredPutRecordSse((out), (cp), (dp), &(n),               \
-                                     walk->findings, 2, 1))
-#define ICETC_PREFETCH(cp, dp, ahead)                                        \
-    icetLayeredPrefetch((cp), (dp), (ahead), 128, 32)
-#include "compress_body.h"
+#define ICETF_FUNCTION icetCompressLayered2UByte
+#define ICETF_LAYERS   2
+#define ICETF_FLOAT    0
+#include "compress_fixed.h"
+#define ICETF_FUNCTION icetCompressLayered2Float
+#define ICETF_LAYERS   2
+#define ICETF_FLOAT    1
+#include "compress_fixed.h"
+#define ICETF_FUNCTION icetCompressLayered4UByte
+#define ICETF_LAYERS   4
+#define ICETF_FLOAT    0
+#include "compress_fixed.h"
+#define ICETF_FUNCTION icetCompressLayered4Float
+#define ICETF_LAYERS   4
+#define ICETF_FLOAT    1
+#include "compress_fixed.h"
+#define ICETF_FUNCTION icetCompressLayered8UByte
+#define ICETF_LAYERS   8
+#define ICETF_FLOAT    0
+#include "compress_fixed.h"
+#define ICETF_FUNCTION icetCompressLayered8Float
+#define ICETF_LAYERS   8
+#define ICETF_FLOAT    1
+#define ICETF_PREFETCH 1
+#include "compress_fixed.h"
 
 static IceTLayeredEncoder icetCompressLayeredFixed(IceTSizeType layers,
                                                    int is_float)
