@@ -188,9 +188,9 @@ ICET_ALWAYS_INLINE void icetLayeredCopyFragments(IceTByte *rec,
  * group's four records (colour, depth, colour, depth...) are two
  * interleaving stores.  Measured (icetCompressImage on one rank,
  * 1920x1080, counts uniform in 1..L on half the pixels, against the loops
- * with a run-time layer count): float 10.2 to 4.9 ms at four layers and
- * 30.1 to 15.3 ms at eight (with the prefetch; 17.1 ms without); UBYTE
- * 9.2 to 3.3 ms at four and 19.7 to 7.8 ms at eight. */
+ * with a run-time layer count): float 10.2 to 5.1 ms at four layers and
+ * 28-30 to 14.7 ms at eight (with the prefetch; 17.1 ms without); UBYTE
+ * 9.3 to 3.2 ms at four and 20.0 to 7.5 ms at eight. */
 ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
                                                     const IceTByte *cp,
                                                     const IceTByte *dp,
@@ -268,7 +268,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
 /* Two layers: as above with the two fragments in the low lanes (UBYTE
  * colour and the depths are 8-byte loads, so nothing past the pixel is
  * read).  icetCompressImage as above: UBYTE 5.8 to 2.8 ms, float 5.2 to
- * 3.5 ms. */
+ * 3.7 ms. */
 ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
                                                      const IceTByte *cp,
                                                      const IceTByte *dp,
