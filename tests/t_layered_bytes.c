@@ -202,7 +202,6 @@ static void depth_errors(void)
     th_config_end();
 }
 
-/* Copies of ranges equal compressing the range directly. */
 /* Two, four and eight layers of RGBA_FLOAT or RGBA_UBYTE colour (the encoder's
  * vector path on x86-64, its loops elsewhere: the same bytes and findings
  * either way).  Slots behind the first empty fragment hold garbage, a NaN
@@ -299,6 +298,7 @@ static void vector_layers(int L, int is_float)
     th_config_end();
 }
 
+/* Copies of ranges equal compressing the range directly. */
 static void copy_ranges(void)
 {
     frags f;

@@ -177,6 +177,30 @@ ICET_ALWAYS_INLINE void icetLayeredCopyFragments(IceTByte *rec,
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+/* The checks of four depths d, each against the depth before it in
+ * before: bit i of *ok when depth i is in [0, 1] (NaN is not), of *order
+ * when it lies in front of the one before, of *ties when it equals it. */
+ICET_ALWAYS_INLINE void icetSseDepthChecks(__m128 d, __m128 before,
+                                           unsigned *ok, unsigned *order,
+                                           unsigned *ties)
+{
+    *ok = (unsigned)_mm_movemask_ps(_mm_and_ps(
+              _mm_cmpge_ps(d, _mm_setzero_ps()),
+              _mm_cmple_ps(d, _mm_set1_ps(1.0f))));
+    *order = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(d, before));
+    *ties = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before));
+}
+
+/* Bit i set when UBYTE fragment i of the four in c has alpha 0 (bytes 3,
+ * 7, 11 and 15 are the alphas). */
+ICET_ALWAYS_INLINE unsigned icetSseUByteEmpty(__m128i c)
+{
+    const unsigned m = (unsigned)_mm_movemask_epi8(
+        _mm_cmpeq_epi8(c, _mm_setzero_si128()));
+    return ((m >> 3) & 1u) | ((m >> 6) & 2u) | ((m >> 9) & 4u)
+         | ((m >> 12) & 8u);
+}
+
 /* Four or eight layers (groups = 1 or 2) of RGBA_FLOAT or RGBA_UBYTE
  * colour (is_float), both constants at each call: the same record and
  * findings as the loops of icetLayeredPutRecord, four fragments and their
@@ -202,7 +226,6 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
     const IceTSizeType frag = is_float ? 20 : 8;
     IceTByte *rec = out + ICET_LAYER_COUNT_BYTES;
     const __m128 zero = _mm_setzero_ps();
-    const __m128 one = _mm_set1_ps(1.0f);
     unsigned empty = 1u << 4*groups, ok = 0, order = 0, ties = 0;
     __m128 last = zero;
     int g, i;
@@ -215,7 +238,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
             : _mm_shuffle_ps(_mm_shuffle_ps(last, d, _MM_SHUFFLE(0, 0, 3, 3)),
                              d, _MM_SHUFFLE(2, 1, 2, 0));
         const int shift = 4*g;
-        unsigned zeros;
+        unsigned zeros, ok_g, order_g, ties_g;
         if (is_float) {
             const IceTByte *c = cp + 64*g;
             IceTByte *r = rec + 80*g;
@@ -243,22 +266,17 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse(IceTByte *out,
             const __m128i c =
                 _mm_loadu_si128((const __m128i *)(const void *)(cp + 16*g));
             const __m128i di = _mm_castps_si128(d);
-            /* Bytes 3, 7, 11 and 15 are the alphas. */
-            const unsigned m = (unsigned)_mm_movemask_epi8(
-                _mm_cmpeq_epi8(c, _mm_setzero_si128()));
-            zeros = ((m >> 3) & 1u) | ((m >> 6) & 2u) | ((m >> 9) & 4u)
-                  | ((m >> 12) & 8u);
+            zeros = icetSseUByteEmpty(c);
             _mm_storeu_si128((__m128i *)(void *)(rec + 32*g),
                              _mm_unpacklo_epi32(c, di));
             _mm_storeu_si128((__m128i *)(void *)(rec + 32*g + 16),
                              _mm_unpackhi_epi32(c, di));
         }
+        icetSseDepthChecks(d, before, &ok_g, &order_g, &ties_g);
         empty |= zeros << shift;
-        ok |= (unsigned)_mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(d, zero),
-                                                   _mm_cmple_ps(d, one)))
-              << shift;
-        order |= (unsigned)_mm_movemask_ps(_mm_cmplt_ps(d, before)) << shift;
-        ties |= (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before)) << shift;
+        ok |= ok_g << shift;
+        order |= order_g << shift;
+        ties |= ties_g << shift;
         last = d;
     }
     return icetLayeredEndRecord(out, num, findings, empty, ~ok,
@@ -281,7 +299,7 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
     const __m128 zero = _mm_setzero_ps();
     double dd;
     __m128 d, before;
-    unsigned m, empty, ok, order, ties;
+    unsigned empty, ok, order, ties;
     memcpy(&dd, dp, 8);         /* 8-byte loads at any alignment */
     d = _mm_castpd_ps(_mm_set_sd(dd));
     before = _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 1, 0, 0));
@@ -290,7 +308,8 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
         const __m128 c1 = _mm_loadu_ps((const float *)(const void *)(cp + 16));
         /* Lanes 0 and 2 hold the alphas of fragments 0 and 1. */
         const __m128 alphas = _mm_shuffle_ps(c0, c1, _MM_SHUFFLE(3, 3, 3, 3));
-        m = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(alphas, zero));
+        const unsigned m =
+            (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(alphas, zero));
         empty = (m & 1u) | ((m >> 1) & 2u);
         _mm_storeu_ps((float *)(void *)rec, c0);
         memcpy(rec + 16, dp, 4);
@@ -301,20 +320,14 @@ ICET_ALWAYS_INLINE IceTByte *icetLayeredPutRecordSse2(IceTByte *out,
         __m128i c;
         memcpy(&cc, cp, 8);
         c = _mm_castpd_si128(_mm_set_sd(cc));
-        /* Bytes 3 and 7 are the alphas. */
-        m = (unsigned)_mm_movemask_epi8(
-            _mm_cmpeq_epi8(c, _mm_setzero_si128()));
-        empty = ((m >> 3) & 1u) | ((m >> 6) & 2u);
+        empty = icetSseUByteEmpty(c) & 3u;
         _mm_storeu_si128((__m128i *)(void *)rec,
                          _mm_unpacklo_epi32(c, _mm_castps_si128(d)));
     }
-    empty |= 4u;
-    ok = (unsigned)_mm_movemask_ps(_mm_and_ps(
-             _mm_cmpge_ps(d, zero), _mm_cmple_ps(d, _mm_set1_ps(1.0f)))) & 3u;
-    order = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(d, before)) & ok & 2u;
-    ties = (unsigned)_mm_movemask_ps(_mm_cmpeq_ps(d, before)) & ok & 2u;
-    return icetLayeredEndRecord(out, num, findings, empty, ~ok, order, ties,
-                                frag);
+    icetSseDepthChecks(d, before, &ok, &order, &ties);
+    ok &= 3u;
+    return icetLayeredEndRecord(out, num, findings, empty | 4u, ~ok,
+                                order & ok & 2u, ties & ok & 2u, frag);
 }
 #endif
 
